@@ -19,7 +19,11 @@ KEYS = [
     "deployment:temp_suspension_line_each", "deployment:temp_extraction",
     "halving_disp", "halving_extraction_line", "halving_canopy", "halving_suspension_line_each",
     "halving_suspension_lines_total", "halving_sling", "halving_vehicle_attachment",
-    "energy", "no_nan", "stiffness_iteration",
+    "energy", "no_nan", "stiffness_iteration", "strength",
+    "ident_fit", "ident_disp", "ident_mass_disp", "ident_strength",
+    "ident:deployment:mass_extraction", "ident:deployment:mass_sling", "ident:deployment:mass_lines",
+    "ident:deployment:temp_sling", "ident:deployment:temp_suspension_line_each", "ident:deployment:temp_extraction",
+    "ident_halving", "scan_line_trend",
 ]
 KNOWN_DEVIATIONS = {
     "ground_disp": "momentum: full stretch reached at 46 m/s, snatch stretches the train ≈ 2 m beyond 31.36 m",
@@ -29,6 +33,12 @@ KNOWN_DEVIATIONS = {
     "deployment:temp_suspension_line_each": "snatch follows the total impulse, non-monotone in temperature",
     "deployment:temp_extraction": "snatch follows the total impulse, non-monotone in temperature",
     "halving_extraction_line": "overshoot of undamped step fronts at the rocket end depends on element length",
+    "strength": "snatch at 46 m/s: extraction line 20.4 kN and sling 23.2 kN exceed the 19.86 kN belt",
+    "ident:deployment:mass_lines": "the 20 kg train is never pulled straight: no snatch in its lines",
+    "ident:deployment:temp_sling": "snatch follows the total impulse: −40 °C (693 N·s) above +20 °C (646 N·s)",
+    "ident:deployment:temp_suspension_line_each": "snatch follows the total impulse (Table 3)",
+    "ident_halving": "the snatch after the slow pay-out is a sharper front than the default elements resolve",
+    "scan_line_trend": "no constant pack resistance 0–400 N makes +20 °C anything but the lowest line snatch",
 }
 
 

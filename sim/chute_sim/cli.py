@@ -2,6 +2,8 @@
 
 ``chute-sim run SCENARIO.yaml [--summary-json F] [--history F.csv] [--plot DIR] [--check-convergence]``
 prints the summary JSON (stdout) unless ``--summary-json`` is given, and exits 2 on a bad scenario.
+``chute-sim fit-resistance SCENARIO.yaml --line-stretch-s T [--write F.yaml]`` identifies the pack
+resistance F_re that makes line stretch come at a measured time (:mod:`chute_sim.calibration`).
 A bare name (``ground_10kg_p20``, or ``ground_10kg_p20.yaml`` when no such file is here) finds a shipped
 scenario in ``chute_sim/scenarios``; every error is one ``chute-sim: ...`` line on stderr.
 """
@@ -86,6 +88,39 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_fit_resistance(args: argparse.Namespace) -> int:
+    from chute_sim import calibration
+    from chute_sim.scenario import ScenarioError
+
+    try:
+        sc = _load(args.scenario)
+    except ScenarioError as exc:
+        return _fail(str(exc))
+    if sc.extra:
+        return _fail(f"{sc.source_file}: sections {', '.join(sorted(sc.extra))}: fit-resistance takes a plain "
+                     "tractor-rocket deployment (no canopy_aero, no deployment_device)")
+    members = tuple(m.strip() for m in args.members.split(",") if m.strip())
+    try:
+        fit = calibration.fit_payout_resistance(sc, args.line_stretch_s, members, upper_n=args.upper_n,
+                                                tolerance_s=args.tolerance_s)
+        fitted = calibration.with_payout_resistance(sc, fit.payout_resistance_n, members)
+    except (ValueError, ScenarioError) as exc:
+        return _fail(str(exc))
+    out = {"payout_resistance_n": fit.payout_resistance_n, "t_line_stretch_s": fit.t_line_stretch_s,
+           "target_line_stretch_s": fit.target_line_stretch_s, "tolerance_s": fit.tolerance_s,
+           "members": list(fit.members), "runs": fit.iterations,
+           "history": [{"payout_resistance_n": f, "t_line_stretch_s": t} for f, t in fit.history]}
+    try:
+        if args.write:
+            Path(args.write).parent.mkdir(parents=True, exist_ok=True)
+            fitted.dump(args.write)
+            out["wrote"] = args.write
+    except OSError as exc:
+        return _fail(f"cannot write {exc.filename or 'output'}: {exc.strerror or exc}")
+    print(json.dumps(out, indent=2))
+    return 0
+
+
 def _fail(message: str) -> int:
     """Print one ``chute-sim: ...`` line on stderr; exit code 2 (bad input or arguments)."""
     print(f"chute-sim: {' '.join(message.split())}", file=sys.stderr)
@@ -119,6 +154,16 @@ def main(argv: list[str] | None = None) -> int:
                      help="mortar scenarios: times (s) of the line tension profiles drawn by --plot "
                           "(default: the scenario's line_profiles.times_s)")
     run.set_defaults(func=_cmd_run)
+    fit = sub.add_parser("fit-resistance", help="identify the pack resistance F_re from a measured line-stretch time")
+    fit.add_argument("scenario", help="scenario YAML (or the name of a shipped scenario)")
+    fit.add_argument("--line-stretch-s", type=float, required=True, metavar="T",
+                     help="measured time from fire to full deployment (all material out), s")
+    fit.add_argument("--members", default=",".join(("extraction_line", "canopy", "suspension_lines", "sling")),
+                     help="comma-separated members that share the fitted F_re (default: all four)")
+    fit.add_argument("--upper-n", type=float, default=2000.0, help="largest F_re tried, N (default 2000)")
+    fit.add_argument("--tolerance-s", type=float, default=0.001, help="time tolerance, s (default 0.001)")
+    fit.add_argument("--write", metavar="F.yaml", help="write the scenario with the fitted F_re here")
+    fit.set_defaults(func=_cmd_fit_resistance)
     sch = sub.add_parser("schema", help="print the scenario schema (Markdown)")
     sch.set_defaults(func=_cmd_schema)
     args = parser.parse_args(argv)

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from chute_sim import materials, rocket
+from chute_sim import calibration, materials, rocket
 from chute_sim.scenario import builtin_scenario_path, load_scenario, scenario_from_dict
 from chute_sim.simulation import Simulation, convergence_check, run_scenario, secant_stiffness_for
 
@@ -96,18 +96,148 @@ def skin_friction_sensitivity() -> dict:
     return s
 
 
+#: Seed 000 §3.2: "the time for the parachute to be deployed was about 0.93 s" (test video, 10 kg, +20 °C).
+TEST_DEPLOYMENT_TIME_S = 0.93
+#: Pack resistances of the scan (N): 0 to ≈ the value at which +20 °C no longer reaches line stretch.
+SCAN_RESISTANCE_N = tuple(float(f) for f in range(0, 401, 50))
+#: Members whose strength seed 000 §4.1 says "met the design requirements" (10 and 20 kg, +20 °C).
+STRENGTH_MEMBERS = ("extraction_line", "suspension_line_each", "sling")
+
+
+@functools.lru_cache(maxsize=None)
+def identified_fit() -> calibration.PackResistanceFit:
+    """F_re identified from the test's deployment time (seed 001's parametric method; an input, not evidence)."""
+    return calibration.fit_payout_resistance(load_scenario(builtin_scenario_path("ground_10kg_p20")),
+                                             TEST_DEPLOYMENT_TIME_S)
+
+
+@functools.lru_cache(maxsize=None)
+def resisted_summary(name: str, resistance_n: float, element_length_scale: float = 1.0) -> dict:
+    """Summary of a shipped scenario with every member leaving the container against ``resistance_n``."""
+    raw = calibration.with_payout_resistance(load_scenario(builtin_scenario_path(name)), resistance_n).to_dict()
+    raw["numerics"]["element_length_scale"] = element_length_scale
+    s, _ = run_scenario(scenario_from_dict(raw, f"{name} (F_re {resistance_n:.1f} N)"))
+    return s
+
+
+def identified_summary(name: str, element_length_scale: float = 1.0) -> dict:
+    """Summary of a shipped ground scenario with the identified F_re."""
+    return resisted_summary(name, identified_fit().payout_resistance_n, element_length_scale)
+
+
+def _line_trend(s: dict[str, dict]) -> bool:
+    """Warmer → higher suspension-line snatch (deployment peak per line), −40 < +20 < +45 °C."""
+    v = [s[k]["deployment_peak_tension_n"]["suspension_line_each"] for k in ("10kg_m40", "10kg_p20", "10kg_p45")]
+    return v[0] < v[1] < v[2]
+
+
+@functools.lru_cache(maxsize=None)
+def resistance_scan() -> list[dict]:
+    """The four ground cases at every F_re of SCAN_RESISTANCE_N (what no constant pack resistance can do)."""
+    out = []
+    for f in SCAN_RESISTANCE_N:
+        s = {k: resisted_summary(v, f) for k, v in GROUND.items()}
+        stretched = [s[k]["t_line_stretch_s"] is not None for k in ("10kg_m40", "10kg_p20", "10kg_p45")]
+        lines = [s[k]["deployment_peak_tension_n"]["suspension_line_each"] for k in ("10kg_m40", "10kg_p20", "10kg_p45")]
+        out.append({"resistance_n": f, "summaries": s, "all_stretched": all(stretched),
+                    "line_trend": _line_trend(s), "p20_line_lowest": lines[1] < min(lines[0], lines[2]),
+                    "heavier_lines_higher": (s["20kg_p20"]["deployment_peak_tension_n"]["suspension_line_each"]
+                                             > s["10kg_p20"]["deployment_peak_tension_n"]["suspension_line_each"])})
+    return out
+
+
+def _strength_row(key: str, label: str, get) -> Row:
+    """Seed 000 §4.1: extraction line, sling and suspension lines within their rated strength (10, 20 kg)."""
+    def margin(case: str, member: str) -> float:  # None: the member never carried load (no margin to lose)
+        m = get(GROUND[case])["margin_of_safety"][member]
+        return float("inf") if m is None else m
+
+    worst = {c: min(margin(c, m) for m in STRENGTH_MEMBERS) for c in ("10kg_p20", "20kg_p20")}
+    peaks = get(GROUND["10kg_p20"])["peak_tension_n"]
+    return Row(key, f"{label}: members within rated strength, 10 and 20 kg at +20 °C",
+               "\"the strength of the extraction line and of the sling met the design requirements\"; so did the "
+               "suspension lines (seed 000 §4.1)",
+               f"10 kg: extraction {peaks['extraction_line']:.0f} N, sling {peaks['sling']:.0f} N vs 19860 N; worst "
+               f"margin 10 kg {worst['10kg_p20']:+.2f}, 20 kg {worst['20kg_p20']:+.2f}", "—", "margin ≥ 0",
+               min(worst.values()) >= 0.0)
+
+
+def identified_rows() -> list[Row]:
+    """Rows of the model with F_re identified from the test's deployment time (seed 001 method)."""
+    fit = identified_fit()
+    f = fit.payout_resistance_n
+    g, h20 = identified_summary("ground_10kg_p20"), identified_summary("ground_20kg_p20")
+    d, td = g["rocket_max_displacement_m"], g["t_rocket_max_displacement_s"]
+    label = f"identified F_re {f:.0f} N"
+    rows = [Row("ident_fit", "identified pack resistance: one F_re for every member leaving the container, "
+                "bisected until line stretch matches the test (seed 001 Table III method)",
+                f"deployment complete ≈ {TEST_DEPLOYMENT_TIME_S} s (test)",
+                f"F_re = {f:.1f} N → line stretch {fit.t_line_stretch_s:.3f} s ({fit.iterations} runs)",
+                _pct(fit.t_line_stretch_s, TEST_DEPLOYMENT_TIME_S), "fitted: an input, not evidence", True,
+                f"{f / 26.7:.0f}× Poole's canopy-phase F_re (26.7 N, a bag-packed DGB): seed 000 names the container "
+                "friction as missing, with no value"),
+            Row("ident_disp", f"{label}: ground test 10 kg +20 °C, rocket maximum displacement and its time",
+                "28–33 m at 0.70–1.05 s (seed sim 29.91 m at 0.80 s; test 31.36 m at ≈ 0.93 s)",
+                f"{d:.2f} m at {td:.3f} s", f"{_pct(d, 31.36)} vs test", "28 … 33 m and 0.70 … 1.05 s",
+                28.0 <= d <= 33.0 and 0.70 <= td <= 1.05, "predicted: only the line-stretch time was fitted"),
+            Row("ident_mass_disp", f"{label}: 20 kg deploys less far and later than 10 kg",
+                "24.58 m at 1.15 s vs 29.91 m at 0.80 s (seed sim: the 20 kg train is not pulled straight)",
+                f"{h20['rocket_max_displacement_m']:.2f} m at {h20['t_rocket_max_displacement_s']:.3f} s "
+                f"({'not straight' if h20['t_line_stretch_s'] is None else 'straight'}) vs {d:.2f} m at {td:.3f} s",
+                _pct(h20["rocket_max_displacement_m"], 24.58) + " vs seed (20 kg)", "both less and later",
+                h20["rocket_max_displacement_m"] < d and h20["t_rocket_max_displacement_s"] > td),
+            _strength_row("ident_strength", label, identified_summary)]
+    s = {k: identified_summary(v) for k, v in GROUND.items()}
+    rows.extend(_trend_rows("deployment", s, prefix="ident:", label=f"{label}: "))
+    fine = identified_summary("ground_10kg_p20", 0.5)
+    change = {k: abs(g["peak_tension_n"][k] - fine["peak_tension_n"][k]) / fine["peak_tension_n"][k]
+              for k in ("extraction_line", "canopy", "suspension_line_each", "sling")}
+    worst = max(change, key=change.get)
+    rows.append(Row("ident_halving", f"{label}: halving the element length, peak tensions", "change < 5 %",
+                    ", ".join(f"{k} {100 * v:.1f} %" for k, v in change.items()), "—", "< 5 %",
+                    change[worst] < 0.05, f"the snatch after a slow pay-out is a sharper front: {worst} needs "
+                    "finer elements than the default"))
+    scan = resistance_scan()
+    both = [r for r in scan if r["all_stretched"]]
+    rows.append(Row("scan_line_trend", "pack-resistance scan F_re = 0…400 N: warmer → higher suspension-line "
+                    "snatch at some F_re", "−40 < +20 < +45 °C (seed 000 §4.2)",
+                    f"holds at {sum(r['line_trend'] for r in scan)} of {len(scan)} values; +20 °C lowest at "
+                    f"{sum(r['p20_line_lowest'] for r in both)} of the {len(both)} where all three stretch",
+                    "—", "holds at one value at least", any(r["line_trend"] for r in scan),
+                    "no constant pack resistance reorders the snatch: +20 °C has the least impulse (Table 3)"))
+    return rows
+
+
+def resistance_scan_table() -> str:
+    """Markdown table of :func:`resistance_scan` (line stretch, maximum displacement, snatch per line)."""
+    out = ["## Pack-resistance scan (one F_re for all members leaving the container)", "",
+           "Line stretch (s, — = never), rocket maximum displacement (m) and deployment peak per suspension "
+           "line (N) of the four ground cases at each F_re; the rows above quote it.", "",
+           "| F_re / N | line stretch −40 / +20 / +45 °C / 20 kg | max displacement | line snatch −40 / +20 / +45 °C "
+           "/ 20 kg (N) | warmer → higher line snatch |", "|---|---|---|---|---|"]
+    order = ("10kg_m40", "10kg_p20", "10kg_p45", "20kg_p20")
+    for r in resistance_scan():
+        s = r["summaries"]
+        ls = " / ".join("—" if s[k]["t_line_stretch_s"] is None else f"{s[k]['t_line_stretch_s']:.3f}" for k in order)
+        xm = " / ".join(f"{s[k]['rocket_max_displacement_m']:.2f}" for k in order)
+        pk = " / ".join(f"{s[k]['deployment_peak_tension_n']['suspension_line_each']:.0f}" for k in order)
+        out.append(f"| {r['resistance_n']:.0f} | {ls} | {xm} | {pk} | {'yes' if r['line_trend'] else 'no'} |")
+    return "\n".join(out) + "\n"
+
+
 def _pct(ours: float, ref: float) -> str:
     return f"{100.0 * (ours - ref) / ref:+.1f} %"
 
 
-def _trend_rows(kind: str) -> list[Row]:
-    """Seed 000 §4 trends on ``kind`` peaks ('payout' or 'deployment')."""
+def _trend_rows(kind: str, summaries: dict[str, dict] | None = None, prefix: str = "", label: str = "") -> list[Row]:
+    """Seed 000 §4 trends on ``kind`` peaks ('payout' or 'deployment') of ``summaries`` (default: shipped runs)."""
     key = f"{kind}_peak_tension_n"
-    s = {k: summary(v)[key] for k, v in GROUND.items()}
+    s = {k: (summaries[k] if summaries else summary(v))[key] for k, v in GROUND.items()}
     rows = []
 
     def row(k: str, item: str, published: str, values: str, ok: bool) -> None:
-        rows.append(Row(f"{kind}:{k}", f"{item} ({kind} peaks)", published, values, "—", "sign of the trend", ok))
+        rows.append(Row(f"{prefix}{kind}:{k}", f"{label}{item} ({kind} peaks)", published, values, "—",
+                        "sign of the trend", ok))
 
     a, b = s["10kg_p20"], s["20kg_p20"]
     row("mass_extraction", "heavier parachute → lower extraction-line peak", "20 kg < 10 kg",
@@ -181,6 +311,7 @@ def validation_rows() -> list[Row]:
                     " / ".join(_pct(x, r) for x, r in zip(pay, (2857.3, 713.55, 3814.98))), "information", True))
     for kind in ("payout", "deployment"):
         rows.extend(_trend_rows(kind))
+    rows.append(_strength_row("strength", "shipped model (Poole's F_re)", summary))
     hv = halving()
     rows.append(Row("halving_disp", "halving the element length: maximum displacement", "change < 1 %",
                     f"{100 * hv['max_displacement_change']:.3f} %", "—", "< 1 %", hv["max_displacement_change"] < 0.01))
@@ -204,7 +335,7 @@ def validation_rows() -> list[Row]:
                     "run on our model (linear EA, secant of the reconstructed curve, deployment peak per line); the "
                     "fixed point matches the curve's own secant at that load, so the shipped scenarios use the "
                     "force–strain curve directly"))
-    return rows
+    return rows + identified_rows()
 
 
 def markdown(rows: list[Row], extra: str = "") -> str:
@@ -255,7 +386,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     rows = validation_rows()
     notes = Path(__file__).with_name("validation_notes.md")
-    extra = _run_table() + ("\n" + notes.read_text() if notes.exists() else "")
+    extra = _run_table() + "\n" + resistance_scan_table() + ("\n" + notes.read_text() if notes.exists() else "")
     from chute_sim.poole.validation import section as seed001_section, validation_rows as seed001_rows
 
     rows001 = seed001_rows()  # issue 4: seed 001 flight tests, both deployment solvers (own section)
