@@ -193,7 +193,8 @@ MEMBER_FIELDS: dict[str, Field] = {
     "damping_ns": F("float", "N·s per line", 0, 1e4, 0.0465, POOLE + ": C per line (B/L-2)",
                     "strain-rate damping, T = n (EA ε + C dε/dt)"),
     "rated_strength_n": F("float", "N per line", 1, 1e7, doc="rated strength of one line", nullable=True),
-    "payout_resistance_n": F("float", "N", 0, 1e5, doc="F_re while this member leaves the container (eq. 6)"),
+    "payout_resistance_n": F("float", "N", 0, 1e5, doc="F_re while this member leaves the container (eq. 6); "
+                             "`chute-sim fit-resistance` identifies it from a measured deployment time"),
     "element_length_m": F("float", "m", 0.005, 50, doc="target element length (scaled by numerics.element_length_scale)"),
     "drag_area_per_length_m2_m": F("float", "m²/m", 0, 10, 0.0, SEED0 + ": air resistance not modelled",
                                    "C_D·d of the deployed member (all lines): cross-flow drag per metre on the "
