@@ -1,0 +1,42 @@
+"""Pack-resistance sensitivity of the in-flight recovery (README "Known limitations").
+
+The pack resistance F_re is the least known input: the shipped scenarios use Poole's measured bag
+values (8.9 / 26.7 N, seed 001); fitted to seed 000's ground-test deployment time (0.93 s) with
+``chute_sim.calibration`` it is ≈ 280 N. This prints, for the fitted value and the shipped one,
+line stretch, altitude lost from fire to full open, the hard-point peak, the UAV load factor and
+the touchdown speed of the shipped fire → touchdown runs at 150 and 300 m. A study, not a timing.
+Run: ``scripts/run .venv/bin/python bench/pack_resistance.py``.
+"""
+
+from __future__ import annotations
+
+from chute_sim.calibration import fit_payout_resistance, with_payout_resistance
+from chute_sim.recovery import run_recovery
+from chute_sim.scenario import builtin_scenario_path, load_scenario
+
+GROUND_TEST = "ground_10kg_p20"
+TEST_DEPLOYMENT_TIME_S = 0.93  # seed 000 §3.2, test video
+CASES = ["uav_open_150m_m40", "uav_open_150m_p20", "uav_open_150m_p45", "uav_open_300m_p20"]
+
+
+def main() -> None:
+    """Fit F_re to the ground test, then print one line per case and resistance."""
+    fit = fit_payout_resistance(load_scenario(builtin_scenario_path(GROUND_TEST)), TEST_DEPLOYMENT_TIME_S)
+    print(f"F_re fitted to {GROUND_TEST} line stretch at {TEST_DEPLOYMENT_TIME_S} s: "
+          f"{fit.payout_resistance_n:.1f} N ({fit.iterations} runs)")
+    for name in CASES:
+        shipped = load_scenario(builtin_scenario_path(name))
+        for label, sc in (("shipped (Poole)", shipped),
+                          (f"fitted {fit.payout_resistance_n:.0f} N", with_payout_resistance(shipped,
+                                                                                      fit.payout_resistance_n))):
+            s, _ = run_recovery(sc)
+            height_agl_m = sc.vehicle["altitude_m"] - sc.environment["ground_altitude_m"]
+            loss = s["altitude_loss_to_full_open_m"]
+            print(f"{name:18s} {label:16s}: line stretch {s['t_line_stretch_s']:.2f} s, full open "
+                  f"{height_agl_m - loss:5.1f} m AGL (lost {loss:5.1f} m), hard point "
+                  f"{s['peak_tension_n']['vehicle_attachment']:7.0f} N, UAV {s['peak_vehicle_load_factor_g']:5.1f} g, "
+                  f"touchdown {s['touchdown_speed_mps']:.2f} m/s")
+
+
+if __name__ == "__main__":
+    main()
