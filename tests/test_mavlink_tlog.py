@@ -6,6 +6,7 @@ the DataFlash logs through the trigger logic (a normal flight never fires; the c
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
 import time
@@ -24,12 +25,13 @@ from chute_recovery.mavlink.offline import LogicGateway, run_trigger  # noqa: E4
 from chute_recovery.mavlink.tlog import TlogWriter, frame_length, read_tlog, replay, summarize  # noqa: E402
 from test_mavlink_link import free_port, settle  # noqa: E402
 
-LOGS = Path(__file__).resolve().parents[2] / "shared" / "logs"
+# The real flight logs (../shared/logs beside the checkout; CHUTE_SHARED_DIR points elsewhere, e.g. in a clone).
+LOGS = Path(os.environ.get("CHUTE_SHARED_DIR", Path(__file__).resolve().parents[2] / "shared")) / "logs"
 TLOG = LOGS / "fw_quadplane_sitl_vtol_circle_guided_qland.tlog"
 TUMBLE = LOGS / "mc_copter31_mechanical_fail_tumble_crash.log"
 NORMAL_BIN = LOGS / "mc_copter313_loiter_rtl_land_normal.bin"
 DEG = math.pi / 180
-needs_logs = pytest.mark.skipif(not TLOG.exists(), reason="../shared/logs not present")
+needs_logs = pytest.mark.skipif(not TLOG.exists(), reason=f"{LOGS} not present (set CHUTE_SHARED_DIR)")
 
 
 def tlog_samples(path: Path = TLOG) -> list[tuple[float, object]]:
