@@ -204,6 +204,31 @@ def test_plant_stops_cleanly_on_sigterm(nodes):
     assert rc == 0 and "Traceback" not in out, f"exit code {rc} on SIGTERM:\n{out}"
 
 
+def test_a_signal_between_rclpys_checks_is_a_shutdown_not_an_error(ros_domain):
+    """The race test_plant_stops_cleanly_on_sigterm hit once in ~20 runs, made deterministic: the context is
+    already shut down when spin_once builds its wait set. rclpy raises RCLError there; the plant and the
+    recorder must see ExternalShutdownException (a clean stop, exit 0, the bag closed)."""
+    import rclpy
+    import rclpy.executors
+    from rclpy._rclpy_pybind11 import RCLError
+    from rclpy.node import Node
+
+    from chute_recovery.ros_util import spin_once_or_shutdown
+
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = Node("shutdown_race", context=ctx)
+    executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+    spin_once_or_shutdown(executor, 0.0)  # a live context: an ordinary spin, nothing raised
+    ctx.shutdown()  # what rclpy's SIGTERM handler does
+    with pytest.raises(RCLError):
+        executor.spin_once(timeout_sec=0.0)  # rclpy's own behaviour, the cause of the traceback
+    with pytest.raises(rclpy.executors.ExternalShutdownException):
+        spin_once_or_shutdown(executor, 0.0)
+    node.destroy_node()
+
+
 def test_a_corrupt_chunk_in_a_complete_bag_is_reported_by_info_and_play(nodes, ros_domain, tmp_path):
     from bag_helpers import synthetic_bag
     from mcap.reader import make_reader

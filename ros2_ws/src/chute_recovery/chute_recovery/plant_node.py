@@ -46,7 +46,7 @@ from chute_recovery.pacing import Pacer
 from chute_recovery.plant_core import UAV_SOURCES, PlantCore, UavInputs, load_closed_loop_scenario
 from chute_recovery.qos import LATCHED, RELIABLE, SENSOR
 from chute_recovery.ros_util import (
-    declare_ranged, refuse_runtime_sets, s_to_stamp, stamp_to_s, warn_undeclared_overrides,
+    declare_ranged, refuse_runtime_sets, s_to_stamp, spin_once_or_shutdown, stamp_to_s, warn_undeclared_overrides,
 )
 
 MAV_TYPE_FIXED_WING, MAV_AUTOPILOT_GENERIC, MAV_STATE_ACTIVE = 1, 0, 4
@@ -334,7 +334,7 @@ class PlantNode(Node):
             # the pacer's sleep: serve callbacks (a fire request) while waiting for the next slot
             deadline = time.monotonic() + seconds
             while (remaining := deadline - time.monotonic()) > 0:
-                executor.spin_once(timeout_sec=remaining)
+                spin_once_or_shutdown(executor, remaining)
 
         self.pacer.sleep = spin_until
         self.wait_for_subscribers(spin_until)
@@ -350,7 +350,7 @@ class PlantNode(Node):
                 self.get_logger().warning(f"overrun: tick at t={self.core.t_s:.3f} s started {lag * 1e3:.1f} ms late "
                                           f"({self.pacer.stats.overruns} so far; fired={self.core.fired})")
             if not self.pacer.realtime:
-                executor.spin_once(timeout_sec=0.0)
+                spin_once_or_shutdown(executor, 0.0)
             try:
                 self.tick(k)
             except Exception:  # noqa: BLE001 — a failing step is reported; the node keeps serving

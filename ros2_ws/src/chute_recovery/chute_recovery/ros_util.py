@@ -136,6 +136,27 @@ def warn_undeclared_overrides(node: Any) -> list[str]:
     return unknown
 
 
+def spin_once_or_shutdown(executor: Any, timeout_sec: float) -> None:
+    """``executor.spin_once(timeout_sec)``; a signal that shuts the context down mid-call always ends as
+    ``ExternalShutdownException``.
+
+    rclpy raises ``RCLError`` ("the given context is not valid") instead when SIGTERM/SIGINT lands between
+    its own ``ok()`` check and building the wait set; callers that stop on ExternalShutdownException would
+    otherwise exit with a traceback and code 1 on a plain ``docker stop`` / ``kill``.
+    """
+    import rclpy
+    import rclpy.executors
+
+    try:
+        executor.spin_once(timeout_sec=timeout_sec)
+    except rclpy.executors.ExternalShutdownException:
+        raise
+    except Exception:
+        if executor.context.ok():
+            raise
+        raise rclpy.executors.ExternalShutdownException() from None
+
+
 def spin_node(make_node: Any, argv: list[str] | None = None) -> int:
     """Run one node until Ctrl-C / shutdown: init, spin, ``node.on_shutdown()`` if any, clean up.
 

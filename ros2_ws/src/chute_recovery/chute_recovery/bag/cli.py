@@ -169,6 +169,7 @@ def cmd_record(args: argparse.Namespace, argv: list[str]) -> int:
     from rclpy.node import Node
 
     from chute_recovery.bag.recorder import Recorder
+    from chute_recovery.ros_util import spin_once_or_shutdown
 
     node = Node("chute_bag_recorder", start_parameter_services=False)
     apply_node_parameters(node, args)
@@ -192,7 +193,7 @@ def cmd_record(args: argparse.Namespace, argv: list[str]) -> int:
     deadline = time.monotonic() + args.duration if args.duration > 0 else None
     try:
         while rclpy.ok() and (deadline is None or time.monotonic() < deadline):
-            executor.spin_once(timeout_sec=0.05)
+            spin_once_or_shutdown(executor, 0.05)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
