@@ -170,8 +170,11 @@ def spin_node(make_node: Any, argv: list[str] | None = None) -> int:
     rclpy.init(args=sys.argv if argv is None else argv)
     node = make_node()
     warn_undeclared_overrides(node)
+    executor = rclpy.executors.SingleThreadedExecutor()
+    executor.add_node(node)
     try:
-        rclpy.spin(node)
+        while executor.context.ok():  # rclpy.spin, but a signal mid-call always ends as a clean stop
+            spin_once_or_shutdown(executor, None)
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
     finally:
