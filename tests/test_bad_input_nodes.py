@@ -204,6 +204,16 @@ def test_plant_stops_cleanly_on_sigterm(nodes):
     assert rc == 0 and "Traceback" not in out, f"exit code {rc} on SIGTERM:\n{out}"
 
 
+@pytest.mark.parametrize("executable, ready", [("trigger", "trigger ready"), ("loads", "loads ready")])
+def test_spin_node_shells_stop_cleanly_on_sigterm(nodes, executable, ready):
+    proc = nodes.start(executable)
+    nodes.wait_for_output(proc, ready)
+    os.killpg(proc.pid, signal.SIGTERM)
+    rc = proc.wait(15)
+    out = nodes.output(proc)
+    assert rc == 0 and "Traceback" not in out, f"{executable}: exit code {rc} on SIGTERM:\n{out}"
+
+
 def test_a_signal_between_rclpys_checks_is_a_shutdown_not_an_error(ros_domain):
     """The race test_plant_stops_cleanly_on_sigterm hit once in ~20 runs, made deterministic: the context is
     already shut down when spin_once builds its wait set. rclpy raises RCLError there; the plant and the
