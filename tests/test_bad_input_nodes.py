@@ -214,6 +214,15 @@ def test_spin_node_shells_stop_cleanly_on_sigterm(nodes, executable, ready):
     assert rc == 0 and "Traceback" not in out, f"{executable}: exit code {rc} on SIGTERM:\n{out}"
 
 
+def test_topic_echo_reports_what_it_received_on_sigterm(nodes):
+    proc = nodes.start("topic_echo", "/recovery/fire", "chute_msgs/msg/FireEvent")
+    time.sleep(1.5)  # up and waiting (it prints nothing until a message arrives)
+    os.killpg(proc.pid, signal.SIGTERM)
+    rc = proc.wait(15)
+    out = nodes.output(proc)
+    assert rc == 0 and "Traceback" not in out and '{"received": 0}' in out, f"exit code {rc}:\n{out}"
+
+
 def test_a_signal_between_rclpys_checks_is_a_shutdown_not_an_error(ros_domain):
     """The race test_plant_stops_cleanly_on_sigterm hit once in ~20 runs, made deterministic: the context is
     already shut down when spin_once builds its wait set. rclpy raises RCLError there; the plant and the

@@ -12,10 +12,12 @@ import sys
 import time
 
 import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
 from chute_msgs.msg import RecoveryCommand
 from chute_recovery.qos import RELIABLE
+from chute_recovery.ros_util import spin_once_or_shutdown
 
 ACTIONS = {"disable": RecoveryCommand.DISABLE, "enable": RecoveryCommand.ENABLE, "release": RecoveryCommand.RELEASE}
 
@@ -32,30 +34,39 @@ def main(argv: list[str] | None = None) -> int:
 
     rclpy.init(args=sys.argv if argv is None else argv)
     node = Node("recovery_command")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
     pub = node.create_publisher(RecoveryCommand, args.topic, RELIABLE)
-    deadline = time.monotonic() + args.wait_subscribers
-    while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
-        rclpy.spin_once(node, timeout_sec=0.05)
-    if pub.get_subscription_count() == 0:
-        print(f"recovery_command: no subscriber on {args.topic} after {args.wait_subscribers} s", file=sys.stderr)
-    # with `--ros-args -p use_sim_time:=true` the stamp is /clock time: wait for the first /clock
-    # (a trigger on sim time refuses a command stamped with wall time as too old or in the future)
-    while node.get_clock().now().nanoseconds == 0 and time.monotonic() < deadline + 5.0:
-        rclpy.spin_once(node, timeout_sec=0.05)
-    for _ in range(args.repeat):
-        msg = RecoveryCommand()
-        msg.header.stamp = node.get_clock().now().to_msg()
-        msg.action = ACTIONS[args.action]
-        msg.source = args.source
-        pub.publish(msg)
-        rclpy.spin_once(node, timeout_sec=0.01)
-    print(f"sent {args.repeat} x {args.action} on {args.topic}", flush=True)
-    # give the reliable writer time to deliver before the process goes
-    end = time.monotonic() + 0.5
-    while time.monotonic() < end:
-        rclpy.spin_once(node, timeout_sec=0.05)
-    node.destroy_node()
-    rclpy.try_shutdown()
+    sent = 0
+    try:
+        deadline = time.monotonic() + args.wait_subscribers
+        while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
+            spin_once_or_shutdown(executor, 0.05)
+        if pub.get_subscription_count() == 0:
+            print(f"recovery_command: no subscriber on {args.topic} after {args.wait_subscribers} s", file=sys.stderr)
+        # with `--ros-args -p use_sim_time:=true` the stamp is /clock time: wait for the first /clock
+        # (a trigger on sim time refuses a command stamped with wall time as too old or in the future)
+        while node.get_clock().now().nanoseconds == 0 and time.monotonic() < deadline + 5.0:
+            spin_once_or_shutdown(executor, 0.05)
+        for _ in range(args.repeat):
+            msg = RecoveryCommand()
+            msg.header.stamp = node.get_clock().now().to_msg()
+            msg.action = ACTIONS[args.action]
+            msg.source = args.source
+            pub.publish(msg)
+            sent += 1
+            spin_once_or_shutdown(executor, 0.01)
+        print(f"sent {args.repeat} x {args.action} on {args.topic}", flush=True)
+        # give the reliable writer time to deliver before the process goes
+        end = time.monotonic() + 0.5
+        while time.monotonic() < end:
+            spin_once_or_shutdown(executor, 0.05)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        print(f"recovery_command: interrupted after sending {sent} of {args.repeat}", file=sys.stderr)
+        return 130
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
     return 0
 
 

@@ -12,10 +12,11 @@ import sys
 import time
 
 import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
 from chute_recovery.qos import PROFILES
-from chute_recovery.ros_util import message_class, message_to_dict
+from chute_recovery.ros_util import message_class, message_to_dict, spin_once_or_shutdown
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,15 +39,17 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(message_to_dict(msg)), flush=True)
 
     node.create_subscription(message_class(args.type), args.topic, on_message, PROFILES[args.qos])
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
     start = time.monotonic()
     try:
         while rclpy.ok():
-            rclpy.spin_once(node, timeout_sec=0.05)
+            spin_once_or_shutdown(executor, 0.05)
             if args.count and received >= args.count:
                 break
             if args.timeout and time.monotonic() - start > args.timeout:
                 break
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):
         pass
     print(json.dumps({"received": received}), flush=True)
     node.destroy_node()
