@@ -20,6 +20,7 @@ stale by receive time), and :meth:`PlantCore.fire` starts the physics from it (s
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 from collections import Counter
 from dataclasses import dataclass
@@ -84,6 +85,10 @@ def load_closed_loop_scenario(path: str | Path | None) -> ClosedLoopScenario:
     return ClosedLoopScenario(physics, flight, str(p))
 
 
+#: The ATTITUDE (#30) fields of UavInputs, as the external tracker keeps them (radians, rad/s).
+ATTITUDE_FIELDS = ("roll_rad", "pitch_rad", "yaw_rad", "rollspeed_radps", "pitchspeed_radps", "yawspeed_radps")
+
+
 @dataclass
 class UavInputs:
     """The MAVLink-style view of the UAV that the plant publishes on ``/uav/*`` (SI, radians)."""
@@ -115,12 +120,8 @@ class UavInputs:
 
 def inputs_from_flight(s: FlightSample) -> UavInputs:
     """MAVLink-style inputs from the flight emulator's sample (before fire)."""
-    return UavInputs(
-        s.t_s, s.time_boot_ms, s.roll_rad, s.pitch_rad, s.yaw_rad, s.rollspeed_radps, s.pitchspeed_radps,
-        s.yawspeed_radps, s.altitude_amsl_m, s.altitude_relative_m, s.altitude_terrain_m, s.bottom_clearance_m,
-        s.vertical_speed_mps, s.armed, s.landed_state, s.telemetry_ok, s.phase, s.airspeed_mps, s.x_m,
-        s.height_agl_m, s.vx_mps, s.flight_path_angle_rad, s.load_factor_g,
-    )
+    same_name = {f.name: getattr(s, f.name) for f in dataclasses.fields(UavInputs) if f.name != "flight_phase"}
+    return UavInputs(**same_name, flight_phase=s.phase)
 
 
 def pitch_from_velocity(vx_mps: float, vz_mps: float) -> float:
@@ -337,13 +338,15 @@ class ExternalUavTracker:
         amsl = alt.get("altitude_amsl_m", nan)
         hagl = amsl - state.ground_amsl_m if state else nan
         return UavInputs(
-            now_s, int(att.get("time_boot_ms", 0)), att.get("roll_rad", nan), att.get("pitch_rad", nan),
-            att.get("yaw_rad", nan), att.get("rollspeed_radps", nan), att.get("pitchspeed_radps", nan),
-            att.get("yawspeed_radps", nan), amsl, alt.get("altitude_relative_m", nan),
-            alt.get("altitude_terrain_m", nan), nan, vz, bool(st.get("armed", False)),
-            int(st.get("landed_state", 0)), False, "external" if state and not problem else "external:stale",
-            vel.get("airspeed_mps", nan), self.x_m, hagl, vx,
-            math.atan2(vz, vx) if math.isfinite(vx) and math.isfinite(vz) else nan, nan,
+            t_s=now_s, time_boot_ms=int(att.get("time_boot_ms", 0)),
+            **{k: att.get(k, nan) for k in ATTITUDE_FIELDS},
+            altitude_amsl_m=amsl, altitude_relative_m=alt.get("altitude_relative_m", nan),
+            altitude_terrain_m=alt.get("altitude_terrain_m", nan), bottom_clearance_m=nan, vertical_speed_mps=vz,
+            armed=bool(st.get("armed", False)), landed_state=int(st.get("landed_state", 0)), telemetry_ok=False,
+            flight_phase="external" if state and not problem else "external:stale",
+            airspeed_mps=vel.get("airspeed_mps", nan), x_m=self.x_m, height_agl_m=hagl, vx_mps=vx,
+            flight_path_angle_rad=math.atan2(vz, vx) if math.isfinite(vx) and math.isfinite(vz) else nan,
+            load_factor_g=nan,
         )
 
 
@@ -480,13 +483,17 @@ class PlantCore:
         f = self._at_fire
         hagl = u.altitude_m - self.terrain_amsl_m
         dt_since = self.t_s - f["t_s"]
-        return UavInputs(
-            self.t_s, f["time_boot_ms"] + int(round(dt_since * 1000.0)), 0.0, pitch_from_velocity(u.vx_mps, u.vz_mps),
-            self._frozen_yaw, 0.0, 0.0, 0.0, u.altitude_m, u.altitude_m - f["home_amsl_m"],
-            hagl if f["terrain_known"] else math.nan, math.nan, u.vz_mps, f["armed"],
-            LANDED_ON_GROUND if self.landed else LANDED_IN_AIR, True,
-            "landed" if self.landed else "under_canopy", u.airspeed_mps, u.x_m, hagl, u.vx_mps,
-            u.flight_path_angle_rad, u.load_factor_g,
+        return UavInputs(  # a planar point mass after fire: wings level, pitch along the velocity, yaw frozen
+            t_s=self.t_s, time_boot_ms=f["time_boot_ms"] + int(round(dt_since * 1000.0)),
+            roll_rad=0.0, pitch_rad=pitch_from_velocity(u.vx_mps, u.vz_mps), yaw_rad=self._frozen_yaw,
+            rollspeed_radps=0.0, pitchspeed_radps=0.0, yawspeed_radps=0.0,
+            altitude_amsl_m=u.altitude_m, altitude_relative_m=u.altitude_m - f["home_amsl_m"],
+            altitude_terrain_m=hagl if f["terrain_known"] else math.nan, bottom_clearance_m=math.nan,
+            vertical_speed_mps=u.vz_mps, armed=f["armed"],
+            landed_state=LANDED_ON_GROUND if self.landed else LANDED_IN_AIR, telemetry_ok=True,
+            flight_phase="landed" if self.landed else "under_canopy", airspeed_mps=u.airspeed_mps,
+            x_m=u.x_m, height_agl_m=hagl, vx_mps=u.vx_mps, flight_path_angle_rad=u.flight_path_angle_rad,
+            load_factor_g=u.load_factor_g,
         )
 
     # -- peak hold at the integration step (the chain kernel tracks it every CFL step) -------------
