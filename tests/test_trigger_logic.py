@@ -623,3 +623,34 @@ def test_fuzz_any_sequence_latch_and_envelope_invariants(ops):
             assert f.fire.reason == "data_loss", f
     replay = run()
     assert [repr(d) for d in replay] == [repr(d) for d in decisions]  # repr: NaN != NaN in ==
+
+
+# --- input_from: the one path from a message or a MAVLink sample to a trigger input ------------------
+
+def test_input_from_copies_every_field_by_name_from_mavlink_samples():
+    import dataclasses
+
+    from chute_recovery.mavlink.convert import AltitudeSample, AttitudeSample, StatusSample
+
+    samples = [
+        (tl.AttitudeInput, AttitudeSample(1234, 0.1, -0.2, 0.3, 0.4, -0.5, 0.6)),
+        (tl.AltitudeInput, AltitudeSample(1234, 301.0, 402.0, 299.0, 300.5, 287.0, 286.0, -1.5)),
+        (tl.StatusInput, StatusSample(1, 1, 1, 3, 209, 0, "AUTO", 4, True, 2)),
+    ]
+    for input_type, sample in samples:
+        made = tl.input_from(input_type, sample, 42.0)
+        assert made.stamp_s == 42.0
+        for f in dataclasses.fields(input_type):
+            if f.name != "stamp_s":
+                assert getattr(made, f.name) == getattr(sample, f.name), (input_type.__name__, f.name)
+    # distinct values, so a swap of two fields (the old positional constructors' risk) would show
+    a = tl.input_from(tl.AltitudeInput, samples[1][1], 0.0)
+    assert (a.altitude_relative_m, a.altitude_terrain_m, a.bottom_clearance_m) == (300.5, 287.0, 286.0)
+
+
+def test_input_from_refuses_a_source_without_a_field():
+    class Partial:
+        armed = True  # no landed_state: a renamed message field must not silently take a default
+
+    with pytest.raises(AttributeError, match="landed_state"):
+        tl.input_from(tl.StatusInput, Partial(), 0.0)

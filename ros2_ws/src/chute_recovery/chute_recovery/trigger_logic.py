@@ -29,6 +29,7 @@ reason and fires when the vehicle enters the envelope with the condition still h
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import deque
 from dataclasses import dataclass, fields, replace
@@ -259,6 +260,21 @@ class CommandInput:
     stamp_s: float
     action: int
     source: str = ""
+
+
+def input_from(input_type: type, source: Any, stamp_s: float) -> Any:
+    """A trigger input of ``input_type`` stamped ``stamp_s``, every other field copied by name from ``source``.
+
+    ``source`` is a chute_msgs message (the node) or a ``mavlink.convert`` sample (offline replay of a
+    tlog/DataFlash log): both name their fields as the inputs do, so live and replayed data take the
+    same path and no field order is repeated anywhere.
+    """
+    return input_type(stamp_s=stamp_s, **{name: getattr(source, name) for name in _copied_fields(input_type)})
+
+
+@functools.cache
+def _copied_fields(input_type: type) -> tuple[str, ...]:
+    return tuple(f.name for f in fields(input_type) if f.name != "stamp_s")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -90,24 +90,20 @@ class TriggerNode(Node):
     # -- inputs ----------------------------------------------------------------------------------
 
     def _on_attitude(self, m: Attitude) -> None:
-        self._guard(lambda: self.logic.on_attitude(tl.AttitudeInput(
-            stamp_to_s(m.header.stamp), m.roll_rad, m.pitch_rad, m.yaw_rad, m.rollspeed_radps,
-            m.pitchspeed_radps, m.yawspeed_radps, m.time_boot_ms), self._now()))
+        self._guard(lambda: self.logic.on_attitude(
+            tl.input_from(tl.AttitudeInput, m, stamp_to_s(m.header.stamp)), self._now()))
 
     def _on_altitude(self, m: Altitude) -> None:
-        self._guard(lambda: self.logic.on_altitude(tl.AltitudeInput(
-            stamp_to_s(m.header.stamp), m.altitude_relative_m, m.vertical_speed_mps, m.altitude_terrain_m,
-            m.bottom_clearance_m, m.altitude_amsl_m, m.altitude_local_m, m.altitude_monotonic_m,
-            m.time_boot_ms), self._now()))
+        self._guard(lambda: self.logic.on_altitude(
+            tl.input_from(tl.AltitudeInput, m, stamp_to_s(m.header.stamp)), self._now()))
 
     def _on_status(self, m: AutopilotStatus) -> None:
-        self._guard(lambda: self.logic.on_status(tl.StatusInput(
-            stamp_to_s(m.header.stamp), bool(m.armed), int(m.landed_state), int(m.system_status),
-            int(m.base_mode), m.mode), self._now()))
+        self._guard(lambda: self.logic.on_status(
+            tl.input_from(tl.StatusInput, m, stamp_to_s(m.header.stamp)), self._now()))
 
     def _on_command(self, m: RecoveryCommand) -> None:
         self._guard(lambda: self.logic.on_command(
-            tl.CommandInput(stamp_to_s(m.header.stamp), int(m.action), m.source), self._now()))
+            tl.input_from(tl.CommandInput, m, stamp_to_s(m.header.stamp)), self._now()))
 
     def _on_tick(self) -> None:
         self._guard(lambda: self.logic.tick(self._now()))

@@ -44,6 +44,13 @@ def _mode(msg, vehicle_type: int) -> str:
     return mapping.get(int(mode), f"Mode({int(mode)})")
 
 
+def _altitude(boot_ms: int, amsl_m: float, relative_m: float, up_mps: float, source: str) -> AltitudeSample:
+    """An altitude sample with what a DataFlash log has (AMSL, above home, climb rate); the rest unknown."""
+    return AltitudeSample(time_boot_ms=boot_ms, altitude_monotonic_m=NAN, altitude_amsl_m=amsl_m, altitude_local_m=NAN,
+                          altitude_relative_m=relative_m, altitude_terrain_m=NAN, bottom_clearance_m=NAN,
+                          vertical_speed_mps=up_mps, source=source)
+
+
 def load_dataflash(path: str | Path) -> list[tuple[float, Sample]]:
     """(t_s, sample) of a DataFlash log (module docstring conversion), time-ordered."""
     log = mavutil.mavlink_connection(str(path))
@@ -84,7 +91,7 @@ def load_dataflash(path: str | Path) -> list[tuple[float, Sample]]:
         elif mtype == "GPS" and int(getattr(m, "Status", 0)) >= 3:
             gps = (t, float(m.RelAlt), float(m.Alt), -float(m.VZ))
             height_m = gps[1]
-            out.append((t, AltitudeSample(boot_ms, NAN, gps[2], NAN, gps[1], NAN, NAN, gps[3], "DF:GPS")))
+            out.append((t, _altitude(boot_ms, amsl_m=gps[2], relative_m=gps[1], up_mps=gps[3], source="DF:GPS")))
         elif mtype == "CTUN":
             bar = float(getattr(m, "BarAlt", NAN))
             crate = getattr(m, "CRate", getattr(m, "CRt", None))
@@ -92,7 +99,8 @@ def load_dataflash(path: str | Path) -> list[tuple[float, Sample]]:
             v_up = gps[3] if fresh else (float(crate) / 100.0 if crate is not None else NAN)
             if math.isfinite(bar):
                 height_m = bar
-                out.append((t, AltitudeSample(boot_ms, NAN, gps[2] if fresh else NAN, NAN, bar, NAN, NAN, v_up, "DF:CTUN")))
+                out.append((t, _altitude(boot_ms, amsl_m=gps[2] if fresh else NAN, relative_m=bar, up_mps=v_up,
+                                         source="DF:CTUN")))
         elif mtype == "MODE":
             mode = _mode(m, vehicle_type)
             last_status_t = -math.inf

@@ -20,17 +20,14 @@ TICK_S = 0.05  # the trigger node's timer period (20 Hz) for clock-driven decisi
 
 def to_trigger_input(sample: Sample, stamp_s: float) -> Any:
     """The ``trigger_logic`` input for ``sample`` stamped ``stamp_s``; None for other samples."""
-    if isinstance(sample, AttitudeSample):
-        return tl.AttitudeInput(stamp_s, sample.roll_rad, sample.pitch_rad, sample.yaw_rad, sample.rollspeed_radps,
-                                sample.pitchspeed_radps, sample.yawspeed_radps, sample.time_boot_ms)
-    if isinstance(sample, AltitudeSample):
-        return tl.AltitudeInput(stamp_s, sample.altitude_relative_m, sample.vertical_speed_mps,
-                                sample.altitude_terrain_m, sample.bottom_clearance_m, sample.altitude_amsl_m,
-                                sample.altitude_local_m, sample.altitude_monotonic_m, sample.time_boot_ms)
-    if isinstance(sample, StatusSample):
-        return tl.StatusInput(stamp_s, sample.armed, sample.landed_state, sample.system_status, sample.base_mode,
-                              sample.mode)
+    for sample_type, input_type in _INPUT_OF_SAMPLE:
+        if isinstance(sample, sample_type):
+            return tl.input_from(input_type, sample, stamp_s)
     return None
+
+
+_INPUT_OF_SAMPLE = ((AttitudeSample, tl.AttitudeInput), (AltitudeSample, tl.AltitudeInput),
+                    (StatusSample, tl.StatusInput))
 
 
 @dataclass
