@@ -80,6 +80,8 @@ def fit_payout_resistance(scenario: Scenario, target_line_stretch_s: float,
         raise ValueError(f"upper bound {upper_n!r} N: expected a finite resistance > 0 N")
     if not tolerance_s > 0:
         raise ValueError(f"tolerance {tolerance_s!r} s: expected > 0 s")
+    if not members:
+        raise ValueError(f"no members to fit: expected one or more of {', '.join(PACK_MEMBERS)}")
     raw = scenario.to_dict()  # long enough to see line stretch after the target
     raw["numerics"]["t_end_s"] = max(raw["numerics"]["t_end_s"], min(600.0, 1.5 * target_line_stretch_s + 0.1))
     probe = scenario_from_dict(raw, scenario.source_file)
