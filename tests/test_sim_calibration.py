@@ -86,6 +86,7 @@ def test_cli_prints_the_fit_and_writes_a_scenario_that_reproduces_it(tmp_path, c
     assert printed["payout_resistance_n"] == pytest.approx(fit.payout_resistance_n)
     assert printed["runs"] == len(printed["history"]) == fit.iterations
     raw = yaml.safe_load(out.read_text())
+    assert "fitted by chute-sim fit-resistance to line stretch at 0.93 s" in raw["description"]
     assert [m["payout_resistance_n"] for m in raw["train"].values()] == pytest.approx([fit.payout_resistance_n] * 4)
     s, _ = run_scenario(load_scenario(out))
     assert s["t_line_stretch_s"] == pytest.approx(fit.t_line_stretch_s, abs=1e-9)

@@ -104,6 +104,9 @@ def _cmd_fit_resistance(args: argparse.Namespace) -> int:
         fit = calibration.fit_payout_resistance(sc, args.line_stretch_s, members, upper_n=args.upper_n,
                                                 tolerance_s=args.tolerance_s)
         fitted = calibration.with_payout_resistance(sc, fit.payout_resistance_n, members)
+        fitted.description = (f"{sc.description} [payout_resistance_n {fit.payout_resistance_n:.2f} N of "
+                              f"{', '.join(members)} fitted by chute-sim fit-resistance to line stretch at "
+                              f"{args.line_stretch_s} s]").strip()
     except (ValueError, ScenarioError) as exc:
         return _fail(str(exc))
     out = {"payout_resistance_n": fit.payout_resistance_n, "t_line_stretch_s": fit.t_line_stretch_s,
