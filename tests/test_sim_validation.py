@@ -64,3 +64,9 @@ def test_validation_page_is_generated(tmp_path):
     assert validation.main(["--out", str(out)]) == 0
     text = out.read_text()
     assert "| ✓ | thrust curve at +20 °C" in text and "Runs at default resolution" in text
+
+
+def test_identified_rows_say_they_are_the_identified_model(rows):
+    ident = [r for k, r in rows.items() if k.startswith("ident")]
+    assert len(ident) == 11
+    assert all(r.item.startswith("identified") for r in ident), [r.item for r in ident]

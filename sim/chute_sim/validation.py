@@ -248,8 +248,8 @@ def _trend_rows(kind: str, summaries: dict[str, dict] | None = None, prefix: str
         f"{b['suspension_line_each']:.1f} N vs {a['suspension_line_each']:.1f} N per line",
         b["suspension_line_each"] > a["suspension_line_each"])
     c, w, h = s["10kg_m40"], s["10kg_p20"], s["10kg_p45"]
-    for member, label in (("sling", "sling"), ("suspension_line_each", "suspension-line")):
-        row(f"temp_{member}", f"warmer rocket → higher {label} peak", "−40 < +20 < +45 °C",
+    for member, member_label in (("sling", "sling"), ("suspension_line_each", "suspension-line")):
+        row(f"temp_{member}", f"warmer rocket → higher {member_label} peak", "−40 < +20 < +45 °C",
             f"{c[member]:.0f} / {w[member]:.0f} / {h[member]:.0f} N", c[member] < w[member] < h[member])
     row("temp_extraction", "+45 °C extraction-line peak highest of the three", "3814.98 N at +45 °C (highest)",
         f"{c['extraction_line']:.0f} / {w['extraction_line']:.0f} / {h['extraction_line']:.0f} N",
