@@ -131,15 +131,11 @@ def replay_trigger(bag: Path, decode: str) -> tuple[float, int, str]:
         now = log_ns * 1e-9
         stamp = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
         if topic == "/uav/attitude":
-            d = logic.on_attitude(tl.AttitudeInput(stamp, m.roll_rad, m.pitch_rad, m.yaw_rad, m.rollspeed_radps,
-                                                   m.pitchspeed_radps, m.yawspeed_radps, m.time_boot_ms), now)
+            d = logic.on_attitude(tl.input_from(tl.AttitudeInput, m, stamp), now)  # the trigger node's own path
         elif topic == "/uav/altitude":
-            d = logic.on_altitude(tl.AltitudeInput(stamp, m.altitude_relative_m, m.vertical_speed_mps,
-                                                   m.altitude_terrain_m, m.bottom_clearance_m, m.altitude_amsl_m,
-                                                   m.altitude_local_m, m.altitude_monotonic_m, m.time_boot_ms), now)
+            d = logic.on_altitude(tl.input_from(tl.AltitudeInput, m, stamp), now)
         else:
-            d = logic.on_status(tl.StatusInput(stamp, bool(m.armed), int(m.landed_state), int(m.system_status),
-                                               int(m.base_mode), m.mode), now)
+            d = logic.on_status(tl.input_from(tl.StatusInput, m, stamp), now)
         n += 1
         if d.fire is not None:
             fire_s = (log_ns - first_ns) * 1e-9

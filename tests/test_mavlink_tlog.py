@@ -221,7 +221,8 @@ def test_dataflash_normal_flight_never_fires():
 
 
 def test_spread_stamps_makes_each_kind_strictly_increasing():
-    a = AttitudeSample(0, 0, 0, 0, 0, 0, 0)
+    a = AttitudeSample(time_boot_ms=0, roll_rad=0, pitch_rad=0, yaw_rad=0, rollspeed_radps=0, pitchspeed_radps=0,
+                       yawspeed_radps=0)
     out = spread_stamps([(1.0, a), (1.0, a), (1.0, a), (1.3, a)])
     assert [round(t, 6) for t, _ in out] == [1.0, 1.1, 1.2, 1.3]
 

@@ -10,12 +10,15 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from trigger_helpers import tl
 
+from chute_sim.attitude import ATTITUDE_FIELDS
+
 DT = 0.02  # 50 Hz, a usual MAVLink ATTITUDE rate
 NAN = math.nan
 
 
 def att(t, roll=0.0, pitch=0.05, p=0.0, q=0.0, r=0.0, yaw=0.0):
-    return tl.AttitudeInput(t, roll, pitch, yaw, p, q, r)
+    return tl.AttitudeInput(t, roll_rad=roll, pitch_rad=pitch, yaw_rad=yaw, rollspeed_radps=p, pitchspeed_radps=q,
+                            yawspeed_radps=r)
 
 
 def alt(t, h=300.0, vz=0.0, terrain=NAN, bottom=NAN):
@@ -588,7 +591,7 @@ op = st.tuples(
 def _apply(logic, now, kind, offset, vals, k):
     t = now + offset
     if kind == "att":
-        return logic.on_attitude(tl.AttitudeInput(t, *vals), now)
+        return logic.on_attitude(tl.AttitudeInput(t, **dict(zip(ATTITUDE_FIELDS, vals, strict=True))), now)
     if kind == "alt":
         return logic.on_altitude(tl.AltitudeInput(t, vals[0] * 1e3 if math.isfinite(vals[0]) else vals[0], vals[1],
                                                   vals[2], vals[3]), now)
@@ -633,7 +636,8 @@ def test_input_from_copies_every_field_by_name_from_mavlink_samples():
     from chute_recovery.mavlink.convert import AltitudeSample, AttitudeSample, StatusSample
 
     samples = [
-        (tl.AttitudeInput, AttitudeSample(1234, 0.1, -0.2, 0.3, 0.4, -0.5, 0.6)),
+        (tl.AttitudeInput, AttitudeSample(time_boot_ms=1234, roll_rad=0.1, pitch_rad=-0.2, yaw_rad=0.3,
+                                          rollspeed_radps=0.4, pitchspeed_radps=-0.5, yawspeed_radps=0.6)),
         (tl.AltitudeInput, AltitudeSample(1234, 301.0, 402.0, 299.0, 300.5, 287.0, 286.0, -1.5)),
         (tl.StatusInput, StatusSample(1, 1, 1, 3, 209, 0, "AUTO", 4, True, 2)),
     ]
@@ -654,3 +658,15 @@ def test_input_from_refuses_a_source_without_a_field():
 
     with pytest.raises(AttributeError, match="landed_state"):
         tl.input_from(tl.StatusInput, Partial(), 0.0)
+
+
+def test_attitude_fields_are_keyword_only_so_angles_cannot_be_swapped_positionally():
+    from chute_recovery.mavlink.convert import AttitudeSample
+
+    with pytest.raises(TypeError):
+        tl.AttitudeInput(0.0, 0.1, 0.2, 0.3, 0.0, 0.0, 0.0)  # the old positional form
+    with pytest.raises(TypeError):
+        AttitudeSample(0, 0.1, 0.2, 0.3, 0.0, 0.0, 0.0)
+    a = tl.AttitudeInput(0.0, roll_rad=0.1, pitch_rad=0.2, yaw_rad=0.3, rollspeed_radps=0.4, pitchspeed_radps=0.5,
+                         yawspeed_radps=0.6)
+    assert [getattr(a, k) for k in ATTITUDE_FIELDS] == [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]

@@ -40,6 +40,7 @@ from pathlib import Path
 from functools import lru_cache
 from typing import Any
 
+from chute_sim.attitude import Attitude
 from chute_sim.atmosphere import Atmosphere
 
 G_MPS2 = 9.80665  # standard gravity
@@ -198,9 +199,12 @@ def load_flight_config(path: str | Path) -> FlightConfig:
     return FlightConfig.from_dict(doc.get("flight"))
 
 
-@dataclass
-class FlightSample:
-    """One step's output: truth state and the MAVLink-style view of it (ATTITUDE, ALTITUDE, status)."""
+@dataclass(frozen=True)
+class FlightSample(Attitude):
+    """One step's output: truth state and the MAVLink-style view of it (ATTITUDE, ALTITUDE, status).
+
+    The ATTITUDE (#30) angles and rates are the inherited :class:`chute_sim.attitude.Attitude` fields.
+    """
 
     t_s: float
     phase: str  # "cruise", "turn", "altitude", "failure:<kind>", "landed"
@@ -216,14 +220,8 @@ class FlightSample:
     load_factor_g: float  # |aero + thrust force| / (m g)
     thrust_n: float
     stalled: bool
-    # ATTITUDE (#30)
+    # ATTITUDE (#30): its boot time; the angles and rates come from Attitude
     time_boot_ms: int
-    roll_rad: float
-    pitch_rad: float
-    yaw_rad: float
-    rollspeed_radps: float
-    pitchspeed_radps: float
-    yawspeed_radps: float
     # ALTITUDE (#141) + vertical speed (up positive)
     altitude_monotonic_m: float
     altitude_amsl_m: float

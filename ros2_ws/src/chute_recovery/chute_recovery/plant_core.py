@@ -30,6 +30,7 @@ from typing import Any
 
 import chute_sim.recovery  # noqa: F401  (registers the canopy_aero / descent scenario sections)
 from chute_sim import train as tr
+from chute_sim.attitude import ATTITUDE_FIELDS, Attitude
 from chute_sim.flight import LANDED_IN_AIR, LANDED_ON_GROUND, FlightConfig, FlightEmulator, FlightSample
 from chute_sim.scenario import (
     Scenario,
@@ -85,22 +86,13 @@ def load_closed_loop_scenario(path: str | Path | None) -> ClosedLoopScenario:
     return ClosedLoopScenario(physics, flight, str(p))
 
 
-#: The ATTITUDE (#30) fields of UavInputs, as the external tracker keeps them (radians, rad/s).
-ATTITUDE_FIELDS = ("roll_rad", "pitch_rad", "yaw_rad", "rollspeed_radps", "pitchspeed_radps", "yawspeed_radps")
-
-
-@dataclass
-class UavInputs:
-    """The MAVLink-style view of the UAV that the plant publishes on ``/uav/*`` (SI, radians)."""
+@dataclass(frozen=True)
+class UavInputs(Attitude):
+    """The MAVLink-style view of the UAV that the plant publishes on ``/uav/*`` (SI, radians; the ATTITUDE
+    angles and rates are the keyword-only Attitude fields)."""
 
     t_s: float
     time_boot_ms: int
-    roll_rad: float
-    pitch_rad: float
-    yaw_rad: float
-    rollspeed_radps: float
-    pitchspeed_radps: float
-    yawspeed_radps: float
     altitude_amsl_m: float
     altitude_relative_m: float
     altitude_terrain_m: float

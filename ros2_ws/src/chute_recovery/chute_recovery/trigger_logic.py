@@ -35,6 +35,8 @@ from collections import deque
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
+from chute_sim.attitude import Attitude
+
 G_MPS2 = 9.80665  # standard gravity
 
 # States, numbered as in chute_msgs/TriggerStatus.msg
@@ -213,16 +215,10 @@ class TriggerParams:
 
 
 @dataclass(frozen=True)
-class AttitudeInput:
-    """chute_msgs/Attitude (MAVLink ATTITUDE #30): radians, rad/s."""
+class AttitudeInput(Attitude):
+    """chute_msgs/Attitude (MAVLink ATTITUDE #30): radians, rad/s (keyword-only Attitude fields)."""
 
     stamp_s: float
-    roll_rad: float
-    pitch_rad: float
-    yaw_rad: float
-    rollspeed_radps: float
-    pitchspeed_radps: float
-    yawspeed_radps: float
     time_boot_ms: int = 0
 
 

@@ -35,6 +35,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Union
 
+from chute_sim.attitude import Attitude
 from pymavlink.quaternion import QuaternionBase
 
 from chute_recovery.mavlink import mavlink, mavutil
@@ -56,16 +57,10 @@ _NOT_VEHICLE_TYPES = {
 
 
 @dataclass(frozen=True)
-class AttitudeSample:
-    """chute_msgs/Attitude: radians, rad/s, body frame."""
+class AttitudeSample(Attitude):
+    """chute_msgs/Attitude: radians, rad/s, body frame (the angles and rates: keyword-only Attitude fields)."""
 
     time_boot_ms: int
-    roll_rad: float
-    pitch_rad: float
-    yaw_rad: float
-    rollspeed_radps: float
-    pitchspeed_radps: float
-    yawspeed_radps: float
     source: str = "ATTITUDE"
 
 
@@ -322,8 +317,9 @@ class MavlinkConverter:
         self._last_attitude_s = now_s
         return [
             AttitudeSample(
-                int(msg.time_boot_ms), float(msg.roll), float(msg.pitch), float(msg.yaw),
-                float(msg.rollspeed), float(msg.pitchspeed), float(msg.yawspeed), "ATTITUDE",
+                time_boot_ms=int(msg.time_boot_ms), roll_rad=float(msg.roll), pitch_rad=float(msg.pitch),
+                yaw_rad=float(msg.yaw), rollspeed_radps=float(msg.rollspeed), pitchspeed_radps=float(msg.pitchspeed),
+                yawspeed_radps=float(msg.yawspeed), source="ATTITUDE",
             )
         ]
 
@@ -333,8 +329,9 @@ class MavlinkConverter:
         roll, pitch, yaw = quaternion_to_euler(msg.q1, msg.q2, msg.q3, msg.q4)
         return [
             AttitudeSample(
-                int(msg.time_boot_ms), roll, pitch, yaw,
-                float(msg.rollspeed), float(msg.pitchspeed), float(msg.yawspeed), "ATTITUDE_QUATERNION",
+                time_boot_ms=int(msg.time_boot_ms), roll_rad=roll, pitch_rad=pitch, yaw_rad=yaw,
+                rollspeed_radps=float(msg.rollspeed), pitchspeed_radps=float(msg.pitchspeed),
+                yawspeed_radps=float(msg.yawspeed), source="ATTITUDE_QUATERNION",
             )
         ]
 

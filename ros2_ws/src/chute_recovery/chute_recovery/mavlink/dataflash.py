@@ -87,7 +87,8 @@ def load_dataflash(path: str | Path) -> list[tuple[float, Sample]]:
             else:
                 p = q = r = 0.0
             prev_att = (t, roll, pitch, yaw)
-            out.append((t, AttitudeSample(boot_ms, roll, pitch, yaw, p, q, r, "DF:ATT")))
+            out.append((t, AttitudeSample(time_boot_ms=boot_ms, roll_rad=roll, pitch_rad=pitch, yaw_rad=yaw,
+                                          rollspeed_radps=p, pitchspeed_radps=q, yawspeed_radps=r, source="DF:ATT")))
         elif mtype == "GPS" and int(getattr(m, "Status", 0)) >= 3:
             gps = (t, float(m.RelAlt), float(m.Alt), -float(m.VZ))
             height_m = gps[1]
