@@ -96,6 +96,8 @@ def skin_friction_sensitivity() -> dict:
     return s
 
 
+#: The 10 kg ground cases from cold to hot (seed 000 §4.2).
+TEMPERATURE_CASES = ("10kg_m40", "10kg_p20", "10kg_p45")
 #: Seed 000 §3.2: "the time for the parachute to be deployed was about 0.93 s" (test video, 10 kg, +20 °C).
 TEST_DEPLOYMENT_TIME_S = 0.93
 #: Pack resistances of the scan (N): 0 to ≈ the value at which +20 °C no longer reaches line stretch.
@@ -127,7 +129,7 @@ def identified_summary(name: str, element_length_scale: float = 1.0) -> dict:
 
 def _line_trend(s: dict[str, dict]) -> bool:
     """Warmer → higher suspension-line snatch (deployment peak per line), −40 < +20 < +45 °C."""
-    v = [s[k]["deployment_peak_tension_n"]["suspension_line_each"] for k in ("10kg_m40", "10kg_p20", "10kg_p45")]
+    v = [s[k]["deployment_peak_tension_n"]["suspension_line_each"] for k in TEMPERATURE_CASES]
     return v[0] < v[1] < v[2]
 
 
@@ -137,8 +139,8 @@ def resistance_scan() -> list[dict]:
     out = []
     for f in SCAN_RESISTANCE_N:
         s = {k: resisted_summary(v, f) for k, v in GROUND.items()}
-        stretched = [s[k]["t_line_stretch_s"] is not None for k in ("10kg_m40", "10kg_p20", "10kg_p45")]
-        lines = [s[k]["deployment_peak_tension_n"]["suspension_line_each"] for k in ("10kg_m40", "10kg_p20", "10kg_p45")]
+        stretched = [s[k]["t_line_stretch_s"] is not None for k in TEMPERATURE_CASES]
+        lines = [s[k]["deployment_peak_tension_n"]["suspension_line_each"] for k in TEMPERATURE_CASES]
         out.append({"resistance_n": f, "summaries": s, "all_stretched": all(stretched),
                     "line_trend": _line_trend(s), "p20_line_lowest": lines[1] < min(lines[0], lines[2]),
                     "heavier_lines_higher": (s["20kg_p20"]["deployment_peak_tension_n"]["suspension_line_each"]
@@ -213,15 +215,17 @@ def resistance_scan_table() -> str:
     out = ["## Pack-resistance scan (one F_re for all members leaving the container)", "",
            "Line stretch (s, — = never), rocket maximum displacement (m) and deployment peak per suspension "
            "line (N) of the four ground cases at each F_re; the rows above quote it.", "",
-           "| F_re / N | line stretch −40 / +20 / +45 °C / 20 kg | max displacement | line snatch −40 / +20 / +45 °C "
-           "/ 20 kg (N) | warmer → higher line snatch |", "|---|---|---|---|---|"]
-    order = ("10kg_m40", "10kg_p20", "10kg_p45", "20kg_p20")
+           "| F_re / N | line stretch −40 / +20 / +45 °C / 20 kg | max displacement | line snatch −40 / +20 / "
+           "+45 °C / 20 kg (N) | warmer → higher line snatch | heavier → higher line snatch |",
+           "|---|---|---|---|---|---|"]
+    order = (*TEMPERATURE_CASES, "20kg_p20")
     for r in resistance_scan():
         s = r["summaries"]
         ls = " / ".join("—" if s[k]["t_line_stretch_s"] is None else f"{s[k]['t_line_stretch_s']:.3f}" for k in order)
         xm = " / ".join(f"{s[k]['rocket_max_displacement_m']:.2f}" for k in order)
         pk = " / ".join(f"{s[k]['deployment_peak_tension_n']['suspension_line_each']:.0f}" for k in order)
-        out.append(f"| {r['resistance_n']:.0f} | {ls} | {xm} | {pk} | {'yes' if r['line_trend'] else 'no'} |")
+        out.append(f"| {r['resistance_n']:.0f} | {ls} | {xm} | {pk} | {'yes' if r['line_trend'] else 'no'} | "
+                   f"{'yes' if r['heavier_lines_higher'] else 'no'} |")
     return "\n".join(out) + "\n"
 
 
@@ -297,15 +301,15 @@ def validation_rows() -> list[Row]:
                     f"{h20['rocket_max_displacement_m']:.2f} m at {h20['t_rocket_max_displacement_s']:.3f} s vs "
                     f"{d:.2f} m at {td:.3f} s", "—", "both less and later",
                     h20["rocket_max_displacement_m"] < d and h20["t_rocket_max_displacement_s"] > td))
-    ls = [summary(GROUND[k])["t_line_stretch_s"] for k in ("10kg_m40", "10kg_p20", "10kg_p45")]
+    ls = [summary(GROUND[k])["t_line_stretch_s"] for k in TEMPERATURE_CASES]
     rows.append(Row("temp_stretch", "warmer rocket → earlier full stretch", "−40 > +20 > +45 °C (time)",
                     " / ".join(f"{x:.3f} s" for x in ls), "—", "sign of the trend", ls[0] > ls[1] > ls[2]))
-    disp = [summary(GROUND[k])["rocket_max_displacement_m"] for k in ("10kg_m40", "10kg_p20", "10kg_p45")]
+    disp = [summary(GROUND[k])["rocket_max_displacement_m"] for k in TEMPERATURE_CASES]
     spread = max(disp) - min(disp)
     rows.append(Row("temp_spread", "temperature changes the deployed length only slightly",
                     "spread 1.559 m (4.97 % of 31.36 m)", f"spread {spread:.2f} m ({100 * spread / 31.36:.2f} %)",
                     "—", "< 5 % of full length", spread / 31.36 < 0.05))
-    pay = [summary(GROUND[k])["payout_peak_tension_n"]["extraction_line"] for k in ("10kg_m40", "10kg_p20", "10kg_p45")]
+    pay = [summary(GROUND[k])["payout_peak_tension_n"]["extraction_line"] for k in TEMPERATURE_CASES]
     rows.append(Row("ext_values", "extraction-line maximum force −40 / +20 / +45 °C (pay-out peaks)",
                     "2857.3 / 713.55 / 3814.98 N (seed sim)", " / ".join(f"{x:.0f} N" for x in pay),
                     " / ".join(_pct(x, r) for x, r in zip(pay, (2857.3, 713.55, 3814.98))), "information", True))
