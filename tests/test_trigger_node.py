@@ -124,10 +124,9 @@ def test_loss_of_control_fires_through_dds_within_persistence(nodes, harness):
     start_trigger(nodes)
     harness.wait_connected()
     harness.fly(0.5)
-    first = None
+    sent = []
     for _ in range(50):
-        t = harness.attitude(roll=math.radians(100))
-        first = first or t
+        sent.append(harness.attitude(roll=math.radians(100)))
         harness.altitude(h=300.0)
         harness.spin(0.02)
         if harness.fires:
@@ -135,8 +134,13 @@ def test_loss_of_control_fires_through_dds_within_persistence(nodes, harness):
     harness.wait_for(lambda: harness.fires, 2.0, "the fire event")
     fire = harness.fires[0][1]
     assert fire.reason == "loss_of_control"
+    first = sent[0]
     decided = fire.header.stamp.sec + fire.header.stamp.nanosec * 1e-9
-    assert 0.3 - 1e-3 <= decided - first <= 0.3 + 0.05, f"fired {decided - first:.3f} s after onset, want 0.3 + <=0.05"
+    assert decided - first >= 0.3 - 1e-3, f"fired {decided - first:.3f} s after onset, before the 0.3 s persistence"
+    # no later than on the first attitude sent past the persistence (exact on stamps, whatever the VM's stalls)
+    due = min((t for t in sent if t >= first + 0.3 - 1e-3), default=sent[-1])
+    assert fire.attitude_stamp_s <= due + 1e-6, (fire.attitude_stamp_s - first, due - first)
+    assert decided - first <= 0.3 + 0.25, f"fired {decided - first:.3f} s after onset (stall budget 0.25 s)"
 
 
 def test_sim_time_decisions_use_clock(nodes, ros_domain):
