@@ -4,7 +4,8 @@ The pack resistance F_re is the least known input: the shipped scenarios use Poo
 values (8.9 / 26.7 N, seed 001); fitted to seed 000's ground-test deployment time (0.93 s) with
 ``chute_sim.calibration`` it is ≈ 280 N. This prints, for the fitted value and the shipped one,
 line stretch, altitude lost from fire to full open, the hard-point peak, the UAV load factor and
-the touchdown speed of the shipped fire → touchdown runs at 150 and 300 m. A study, not a timing.
+the touchdown speed of the shipped fire → touchdown runs at 150 and 300 m, and the spread of the
+peak and the altitude loss for F_re ±1 % around the fitted value. A study, not a timing.
 Run: ``scripts/run .venv/bin/python bench/pack_resistance.py``.
 """
 
@@ -17,6 +18,7 @@ from chute_sim.scenario import builtin_scenario_path, load_scenario
 GROUND_TEST = "ground_10kg_p20"
 TEST_DEPLOYMENT_TIME_S = 0.93  # seed 000 §3.2, test video
 CASES = ["uav_open_150m_m40", "uav_open_150m_p20", "uav_open_150m_p45", "uav_open_300m_p20"]
+PERTURBATION = (0.99, 1.01)  # ±1 % of the fitted F_re: the precision a deployment-time fit can hope for
 
 
 def main() -> None:
@@ -36,6 +38,12 @@ def main() -> None:
                   f"{height_agl_m - loss:5.1f} m AGL (lost {loss:5.1f} m), hard point "
                   f"{s['peak_tension_n']['vehicle_attachment']:7.0f} N, UAV {s['peak_vehicle_load_factor_g']:5.1f} g, "
                   f"touchdown {s['touchdown_speed_mps']:.2f} m/s")
+        spread = [run_recovery(with_payout_resistance(shipped, fit.payout_resistance_n * f))[0]
+                  for f in PERTURBATION]  # how sharply the in-flight snatch depends on F_re
+        peaks = [x["peak_tension_n"]["vehicle_attachment"] for x in spread]
+        losses = [x["altitude_loss_to_full_open_m"] for x in spread]
+        print(f"{'':18s} F_re ×{min(PERTURBATION)}…×{max(PERTURBATION)}  : hard point "
+              f"{min(peaks):7.0f}…{max(peaks):7.0f} N, lost {min(losses):5.1f}…{max(losses):5.1f} m")
 
 
 if __name__ == "__main__":
