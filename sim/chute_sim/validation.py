@@ -197,8 +197,9 @@ def identified_rows() -> list[Row]:
     worst = max(change, key=change.get)
     rows.append(Row("ident_halving", f"{label}: halving the element length, peak tensions", "change < 5 %",
                     ", ".join(f"{k} {100 * v:.1f} %" for k, v in change.items()), "—", "< 5 %",
-                    change[worst] < 0.05, f"the snatch after a slow pay-out is a sharper front: {worst} needs "
-                    "finer elements than the default"))
+                    change[worst] < 0.05, f"the snatch after a slow pay-out is a sharper front: {worst} "
+                    f"{g['peak_tension_n'][worst]:.0f} N at the default elements, {fine['peak_tension_n'][worst]:.0f} N "
+                    "at half"))
     scan = resistance_scan()
     both = [r for r in scan if r["all_stretched"]]
     rows.append(Row("scan_line_trend", "pack-resistance scan F_re = 0…400 N: warmer → higher suspension-line "

@@ -27,7 +27,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-
 import chute_sim.recovery  # noqa: F401  (registers the canopy_aero / descent scenario sections)
 from chute_sim import train as tr
 from chute_sim.attitude import ATTITUDE_FIELDS, Attitude

@@ -8,7 +8,8 @@ aircraft, through mavlink_bridge, which publishes ``/uav/*``) it publishes no ``
 subscribes them, keeps the latest valid state (``plant_core.ExternalUavTracker``), reports it on
 ``/plant/uav`` and fires from it; with no trustworthy state at fire it fires from the last good
 one if younger than 1 s (error logged), else refuses to start the physics (error logged and in
-``/plant/diagnostics.fire_error``). Every parameter is read at start-up; a later set is refused. On ``/recovery/fire`` (latched) it fires the rocket from
+``/plant/diagnostics.fire_error``). Every parameter is read at start-up; a later set is refused.
+On ``/recovery/fire`` (latched) it fires the rocket from
 the UAV's current state and publishes ``/plant/rocket``, ``/plant/train``, ``/plant/canopy``,
 ``/plant/uav``; ``/plant/diagnostics`` reports steps, overruns and the real-time factor.
 
@@ -42,6 +43,8 @@ from chute_msgs.msg import (
     UavState,
     Velocity,
 )
+from chute_sim.attitude import ATTITUDE_FIELDS
+
 from chute_recovery.pacing import Pacer
 from chute_recovery.plant_core import UAV_SOURCES, PlantCore, UavInputs, load_closed_loop_scenario
 from chute_recovery.qos import LATCHED, RELIABLE, SENSOR
@@ -145,8 +148,8 @@ class PlantNode(Node):
 
     def _on_attitude(self, m: Attitude) -> None:
         self._external(self.external.on_attitude(
-            stamp_to_s(m.header.stamp), self._now(), m.roll_rad, m.pitch_rad, m.yaw_rad, m.rollspeed_radps,
-            m.pitchspeed_radps, m.yawspeed_radps, m.time_boot_ms))
+            stamp_to_s(m.header.stamp), self._now(), time_boot_ms=m.time_boot_ms,
+            **{k: getattr(m, k) for k in ATTITUDE_FIELDS}))
 
     def _on_altitude(self, m: Altitude) -> None:
         self._external(self.external.on_altitude(
