@@ -115,15 +115,19 @@ def halving():
 
 
 def test_element_halving_max_displacement_within_1_percent(halving):
-    assert halving["max_displacement_change"] < 0.01, (
-        f"max displacement changed {halving['max_displacement_change']:.2%} on halving the elements (tol 1 %)")
+    ch = halving["changes"]["rocket_max_displacement_m"]
+    assert ch["relative_change"] < 0.01, (
+        f"max displacement {ch['default']:.3f} m at the default elements, {ch['fine']:.3f} m at half: changed "
+        f"{ch['relative_change']:.2%} (tol 1 %)")
 
 
 @pytest.mark.parametrize("member", ["canopy", "suspension_line_each", "suspension_lines_total", "sling",
                                     "vehicle_attachment"])
 def test_element_halving_peak_tension_within_5_percent(halving, member):
-    ch = halving["peak_tension_change"][member]
-    assert ch < 0.05, f"peak tension of {member} changed {ch:.2%} on halving the elements (tol 5 %)"
+    ch = halving["changes"][f"peak_tension_n.{member}"]
+    assert ch["relative_change"] < 0.05, (
+        f"peak tension of {member}: {ch['default']:.0f} N at the default elements, {ch['fine']:.0f} N at half, "
+        f"changed {ch['relative_change']:.2%} (tol 5 %)")
 
 
 @pytest.mark.xfail(strict=True, reason="known deviation (sim/VALIDATION.md): the snatch peak at "
@@ -131,8 +135,10 @@ def test_element_halving_peak_tension_within_5_percent(halving, member):
                    "element length (≈ 6.5 % on halving at default resolution)")
 def test_element_halving_peak_tension_extraction_line_within_5_percent(halving):
     member = "extraction_line"
-    ch = halving["peak_tension_change"][member]
-    assert ch < 0.05, f"peak tension of {member} changed {ch:.2%} on halving the elements (tol 5 %)"
+    ch = halving["changes"][f"peak_tension_n.{member}"]
+    assert ch["relative_change"] < 0.05, (
+        f"peak tension of {member}: {ch['default']:.0f} N at the default elements, {ch['fine']:.0f} N at half, "
+        f"changed {ch['relative_change']:.2%} (tol 5 %)")
 
 
 @pytest.mark.parametrize("name", SHIPPED)

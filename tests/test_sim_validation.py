@@ -24,6 +24,8 @@ KEYS = [
     "ident:deployment:mass_extraction", "ident:deployment:mass_sling", "ident:deployment:mass_lines",
     "ident:deployment:temp_sling", "ident:deployment:temp_suspension_line_each", "ident:deployment:temp_extraction",
     "ident_halving", "scan_line_trend",
+    *(f"flight_halving_{k}" for k in ("extraction_line", "canopy", "suspension_line_each", "suspension_lines_total",
+                                      "sling", "vehicle_attachment")),
 ]
 KNOWN_DEVIATIONS = {
     "ground_disp": "momentum: full stretch reached at 46 m/s, snatch stretches the train ≈ 2 m beyond 31.36 m",
@@ -39,6 +41,10 @@ KNOWN_DEVIATIONS = {
     "ident:deployment:temp_suspension_line_each": "snatch follows the total impulse (Table 3)",
     "ident_halving": "the snatch after the slow pay-out is a sharper front than the default elements resolve",
     "scan_line_trend": "no constant pack resistance 0–400 N makes +20 °C anything but the lowest line snatch",
+    "flight_halving_extraction_line": "different events: 3.8 kN after the snatch (2.58 s) at the default elements, "
+                                      "4.3 kN in the pay-out (0.085 s) at half; far below the 19.86 kN belt",
+    "flight_halving_canopy": "peak mid-canopy after the UAV takes the canopy up from behind, on a front the default "
+                             "0.25 m elements do not resolve: 75 / 90 / 94 kN at ×1 / ×0.5 / ×0.25",
 }
 
 

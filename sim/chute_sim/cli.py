@@ -30,6 +30,7 @@ def _load(path: str):
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from chute_sim.scenario import ScenarioError
+    from chute_sim.convergence import unconverged_messages
     from chute_sim.simulation import convergence_check, run_scenario
 
     try:
@@ -63,6 +64,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     summary["real_time_factor"] = summary["t_end_s"] / wall if wall > 0 else None
     if args.check_convergence:
         summary["convergence"] = mortar.convergence(summary) if mortar else convergence_check(sc, summary)
+        for line in unconverged_messages(summary["convergence"]):
+            print(f"chute-sim: note: {sc.name} not converged: {line}", file=sys.stderr)
     text = json.dumps(summary, indent=2, default=float)
     try:
         if args.summary_json:
@@ -150,7 +153,9 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--history", metavar="F.csv", help="write the time history as CSV")
     run.add_argument("--plot", metavar="DIR", help="write PNG plots (seed 000 Figs 15, 16, 18, 20)")
     run.add_argument("--check-convergence", action="store_true",
-                     help="re-run with half the element length and report the changes")
+                     help="re-run with half the element length and report the changes (`convergence` in the "
+                          "summary; a note on stderr for each peak that moves by 5 %% or more); recovery "
+                          "scenarios also compare the descent switch with the full chain")
     run.add_argument("--solver", choices=("chain", "poole"),
                      help="mortar scenarios: override the scenario's `solver` (chain model or Poole reference)")
     run.add_argument("--profile-times", metavar="T1,T2,..",

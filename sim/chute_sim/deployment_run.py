@@ -176,23 +176,23 @@ class DeploymentCli:
         return write_deployment_plots(self.summary, self.history, self.profiles, out_dir, self.sc.name)
 
     def convergence(self, summary: dict[str, Any]) -> dict[str, Any]:
-        """Chain: re-run at half the element length; Poole: at twice the stations and half the step."""
+        """Chain: re-run at half the element length; Poole: at twice the stations and half the step.
+
+        :func:`chute_sim.convergence.compare_summaries` of the peak tensions at the vehicle and in the lines
+        (limit 5 %, issue 3) and the line-stretch and bag-strip times (information).
+        """
         import copy
 
-        fine = copy.deepcopy(self.sc)
+        from chute_sim import convergence as cv
+
         if summary["solver"] == "chain":
-            fine.numerics["element_length_scale"] *= 0.5
+            fine = cv.with_element_length_scale(self.sc, 0.5)
         else:
+            fine = copy.deepcopy(self.sc)
             rs = fine.extra.setdefault("reference_solver", {})
             rs["n_stations"] = 2 * int(rs.get("n_stations", 49)) - 1
             rs["dt_s"] = 0.5 * float(rs.get("dt_s", 5.0e-5))
         f, _, _ = run_deployment(fine, summary["solver"])
-
-        def rel(a: float | None, b: float | None) -> float | None:
-            return None if a is None or b is None else abs(a - b) / max(abs(b), 1e-9)
-
-        pk = {k: rel(summary["peak_tension_n"][k], f["peak_tension_n"][k]) for k in ("vehicle_attachment",
-                                                                                     "suspension_lines_total")}
-        ls = rel(summary["t_line_stretch_s"], f["t_line_stretch_s"])
-        return {"peak_tension_change": pk, "line_stretch_change": ls,
-                "fine_summary": {k: f[k] for k in ("t_line_stretch_s", "t_bag_strip_s", "peak_tension_n")}}
+        limits: dict[str, float | None] = {**cv.peak_tension_limits(("vehicle_attachment", "suspension_lines_total")),
+                                           "t_line_stretch_s": None, "t_bag_strip_s": None}
+        return cv.compare_summaries(summary, f, limits)

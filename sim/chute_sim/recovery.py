@@ -33,7 +33,7 @@ from chute_sim.descent import crossing_fraction, steady_descent_speed_mps
 from chute_sim.memo_table import GridMemo
 from chute_sim.reduced_model import ReducedModel, ReducedParams, ReducedState, Sample
 from chute_sim.scenario import Scenario
-from chute_sim.simulation import History, Simulation
+from chute_sim.simulation import TENSION_KEYS, History, Simulation
 
 # Output step of the history through deployment and opening (opening shock rise ≈ 0.1–1 s,
 # line ringing ≈ 0.05–0.3 s period). Our choice.
@@ -401,13 +401,24 @@ class RecoveryCli:
         return out + plot_recovery(self.history, out_dir, self.scenario.name)
 
     def convergence(self, summary: dict[str, Any]) -> dict[str, Any]:
-        """Touchdown speed and peak opening force with the descent switch off (full chain) vs on."""
+        """Two checks, each a :func:`chute_sim.convergence.compare_summaries`:
+
+        * ``element_halving`` — the whole run again at half the element length: peak member tensions,
+          peak opening force and peak load factor (limit 5 %, issue 3's peak criterion), line stretch,
+          full open, altitude lost to full open and touchdown speed (information);
+        * ``descent_switch_vs_full_chain`` — the descent switch off (full chain to the ground) vs on
+          (touchdown speed and drift, steady descent rate, peak opening force; information).
+        """
+        from chute_sim import convergence as cv
+
+        limits: dict[str, float | None] = {
+            **cv.peak_tension_limits(TENSION_KEYS), "peak_opening_force_n": cv.PEAK_TENSION_LIMIT,
+            "peak_vehicle_load_factor_g": cv.PEAK_TENSION_LIMIT, "t_line_stretch_s": None, "t_full_open_s": None,
+            "altitude_loss_to_full_open_m": None, "touchdown_speed_mps": None}
+        halving = cv.check_halving(self.scenario, summary, run_recovery, limits)
         raw_extra = {**self.scenario.extra, "descent": {**self.scenario.extra.get("descent", {}), "model": "none"}}
-        sc = Scenario(**{**self.scenario.__dict__, "extra": raw_extra})
-        ref, _ = run_recovery(sc)
-        out = {}
-        for k in ("touchdown_speed_mps", "peak_opening_force_n", "touchdown_drift_m", "steady_descent_rate_mps"):
-            a, b = summary.get(k), ref.get(k)
-            out[k] = {"switched": a, "full_chain": b,
-                      "relative_change": None if (a is None or not b) else abs(a - b) / abs(b)}
-        return {"descent_switch_vs_full_chain": out}
+        ref, _ = run_recovery(Scenario(**{**self.scenario.__dict__, "extra": raw_extra}))
+        switch = cv.compare_summaries(summary, ref, dict.fromkeys(
+            ("touchdown_speed_mps", "peak_opening_force_n", "touchdown_drift_m", "steady_descent_rate_mps")),
+            labels=("switched", "full_chain"))
+        return {"element_halving": halving, "descent_switch_vs_full_chain": switch}

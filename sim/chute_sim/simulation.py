@@ -504,28 +504,15 @@ def run_scenario(scenario: Scenario, canopy_aero: tr.CanopyAero | None = None,
 
 
 def convergence_check(scenario: Scenario, summary: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Re-run with half the element length; relative changes of peaks and maximum displacement.
-
-    Criteria (issue 3): peak tensions change < 5 %, maximum displacement < 1 %.
-    """
-    import copy
-
-    from chute_sim.scenario import scenario_from_dict
+    """Re-run with half the element length: :func:`chute_sim.convergence.compare_summaries` of the peak tensions
+    (limit 5 %), the maximum displacement (1 %) and the line-stretch time (information), issue 3's criteria."""
+    from chute_sim import convergence as cv
 
     if summary is None:
         summary, _ = run_scenario(scenario)
-    raw = scenario.to_dict()
-    raw["numerics"]["element_length_scale"] = scenario.numerics["element_length_scale"] * 0.5
-    fine, _ = run_scenario(scenario_from_dict(copy.deepcopy(raw), scenario.source_file + " (half elements)"))
-
-    def rel(a: float, b: float) -> float:
-        return abs(a - b) / max(abs(b), 1e-9)
-
-    peaks = {k: rel(summary["peak_tension_n"][k], fine["peak_tension_n"][k]) for k in TENSION_KEYS}
-    disp = rel(summary["rocket_max_displacement_m"], fine["rocket_max_displacement_m"])
-    return {"peak_tension_change": peaks, "max_displacement_change": disp,
-            "converged": bool(max(peaks.values()) < 0.05 and disp < 0.01),
-            "fine_summary": {k: fine[k] for k in ("rocket_max_displacement_m", "peak_tension_n", "t_line_stretch_s")}}
+    limits: dict[str, float | None] = {**cv.peak_tension_limits(TENSION_KEYS),
+                                       "rocket_max_displacement_m": cv.DISPLACEMENT_LIMIT, "t_line_stretch_s": None}
+    return cv.check_halving(scenario, summary, run_scenario, limits)
 
 
 def secant_stiffness_for(scenario: Scenario, member: str = "suspension_lines", peak: str = "deployment",

@@ -21,9 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from chute_sim import calibration, materials, rocket
+from chute_sim import calibration, convergence, materials, rocket
 from chute_sim.scenario import builtin_scenario_path, load_scenario, scenario_from_dict
-from chute_sim.simulation import Simulation, convergence_check, run_scenario, secant_stiffness_for
+from chute_sim.simulation import TENSION_KEYS, Simulation, convergence_check, run_scenario, secant_stiffness_for
 
 GROUND = {"10kg_m40": "ground_10kg_m40", "10kg_p20": "ground_10kg_p20", "10kg_p45": "ground_10kg_p45",
           "20kg_p20": "ground_20kg_p20"}
@@ -116,9 +116,9 @@ def identified_fit() -> calibration.PackResistanceFit:
 @functools.lru_cache(maxsize=None)
 def resisted_summary(name: str, resistance_n: float, element_length_scale: float = 1.0) -> dict:
     """Summary of a shipped scenario with every member leaving the container against ``resistance_n``."""
-    raw = calibration.with_payout_resistance(load_scenario(builtin_scenario_path(name)), resistance_n).to_dict()
-    raw["numerics"]["element_length_scale"] = element_length_scale
-    s, _ = run_scenario(scenario_from_dict(raw, f"{name} (F_re {resistance_n:.1f} N)"))
+    sc = calibration.with_payout_resistance(load_scenario(builtin_scenario_path(name)), resistance_n)
+    s, _ = run_scenario(sc if element_length_scale == 1.0 else convergence.with_element_length_scale(
+        sc, element_length_scale / sc.numerics["element_length_scale"]))
     return s
 
 
@@ -192,12 +192,13 @@ def identified_rows() -> list[Row]:
     s = {k: identified_summary(v) for k, v in GROUND.items()}
     rows.extend(_trend_rows("deployment", s, prefix="ident:", label=f"{label}: "))
     fine = identified_summary("ground_10kg_p20", 0.5)
-    change = {k: abs(g["peak_tension_n"][k] - fine["peak_tension_n"][k]) / fine["peak_tension_n"][k]
-              for k in ("extraction_line", "canopy", "suspension_line_each", "sling")}
+    keys = ("extraction_line", "canopy", "suspension_line_each", "sling")
+    hv = convergence.compare_summaries(g, fine, convergence.peak_tension_limits(keys))
+    change = {k: hv["changes"][f"peak_tension_n.{k}"]["relative_change"] for k in keys}
     worst = max(change, key=change.get)
     rows.append(Row("ident_halving", f"{label}: halving the element length, peak tensions", "change < 5 %",
                     ", ".join(f"{k} {100 * v:.1f} %" for k, v in change.items()), "—", "< 5 %",
-                    change[worst] < 0.05, f"the snatch after a slow pay-out is a sharper front: {worst} "
+                    hv["converged"], f"the snatch after a slow pay-out is a sharper front: {worst} "
                     f"{g['peak_tension_n'][worst]:.0f} N at the default elements, {fine['peak_tension_n'][worst]:.0f} N "
                     "at half"))
     scan = resistance_scan()
@@ -227,6 +228,56 @@ def resistance_scan_table() -> str:
         pk = " / ".join(f"{s[k]['deployment_peak_tension_n']['suspension_line_each']:.0f}" for k in order)
         out.append(f"| {r['resistance_n']:.0f} | {ls} | {xm} | {pk} | {'yes' if r['line_trend'] else 'no'} | "
                    f"{'yes' if r['heavier_lines_higher'] else 'no'} |")
+    return "\n".join(out) + "\n"
+
+
+#: The in-flight run whose loads `make demo`, the plant and the loads node report (seed 002 recovery).
+FLIGHT_SCENARIO = "uav_open_300m_p20"
+#: Element-length scales of the resolution study (1 = default, 0.5 = half the element length).
+STUDY_SCALES = {"ground_10kg_p20": (1.0, 0.7, 0.5, 0.35, 0.25), FLIGHT_SCENARIO: (1.0, 0.5, 0.25)}
+STUDY_MEMBERS = ("extraction_line", "canopy", "suspension_line_each", "sling")
+
+
+@functools.lru_cache(maxsize=None)
+def resolution_study(name: str, scales: tuple[float, ...] | None = None) -> list[tuple[float, dict]]:
+    """``(scale, summary)`` of a shipped scenario at each element-length scale (:mod:`chute_sim.convergence`)."""
+    from chute_sim.recovery import run_recovery  # registers the seed-002 sections
+
+    sc = load_scenario(builtin_scenario_path(name))
+    run = run_recovery if "canopy_aero" in sc.extra else run_scenario
+    return convergence.resolution_study(sc, scales or STUDY_SCALES[name], run)
+
+
+def flight_halving_rows() -> list[Row]:
+    """Issue 3's halving criterion on the in-flight recovery run (the loads the ROS nodes report)."""
+    study = dict(resolution_study(FLIGHT_SCENARIO))
+    rep = convergence.compare_summaries(study[1.0], study[0.5], convergence.peak_tension_limits(TENSION_KEYS))
+    rows = []
+    for k in TENSION_KEYS:
+        c = rep["changes"][f"peak_tension_n.{k}"]
+        rows.append(Row(f"flight_halving_{k}", f"in flight ({FLIGHT_SCENARIO}, fire → touchdown): halving the "
+                        f"element length: peak tension {k}", "change < 5 %",
+                        f"{c['default']:.0f} N → {c['fine']:.0f} N: {100 * c['relative_change']:.1f} % (quarter "
+                        f"length: {study[0.25]['peak_tension_n'][k]:.0f} N)", "—", "< 5 %",
+                        f"peak_tension_n.{k}" not in rep["not_converged"],
+                        "no rated strength: no margin depends on it" if k == "canopy" else ""))
+    return rows
+
+
+def resolution_table() -> str:
+    """Markdown table of :func:`resolution_study` (peaks and maximum displacement at each element-length scale)."""
+    out = ["## Resolution study (element length × scale; 0.5 = the halving check)", "",
+           "Peak tensions (N) and the rocket's maximum displacement at each element-length scale; the step is the "
+           "per-element CFL step of that resolution. `chute-sim run SCENARIO --check-convergence` does the "
+           "halving for any scenario.", "",
+           "| scenario | scale | elements | step / µs | " + " | ".join(STUDY_MEMBERS) + " | max displacement / m |",
+           "|---|---|---|---|" + "---|" * len(STUDY_MEMBERS) + "---|"]
+    for name in STUDY_SCALES:
+        for scale, s in resolution_study(name):
+            pk = " | ".join(f"{s['peak_tension_n'][k]:.1f}" if k == "suspension_line_each"
+                            else f"{s['peak_tension_n'][k]:.0f}" for k in STUDY_MEMBERS)
+            out.append(f"| {name} | {scale:g} | {s['numerics']['n_elements']} | {1e6 * s['numerics']['dt_s']:.1f} | "
+                       f"{pk} | {s['rocket_max_displacement_m']:.2f} |")
     return "\n".join(out) + "\n"
 
 
@@ -317,12 +368,14 @@ def validation_rows() -> list[Row]:
     for kind in ("payout", "deployment"):
         rows.extend(_trend_rows(kind))
     rows.append(_strength_row("strength", "shipped model (Poole's F_re)", summary))
-    hv = halving()
+    hv = halving()["changes"]
+    disp = hv["rocket_max_displacement_m"]["relative_change"]
     rows.append(Row("halving_disp", "halving the element length: maximum displacement", "change < 1 %",
-                    f"{100 * hv['max_displacement_change']:.3f} %", "—", "< 1 %", hv["max_displacement_change"] < 0.01))
-    for k, v in hv["peak_tension_change"].items():
+                    f"{100 * disp:.3f} %", "—", "< 1 %", disp < convergence.DISPLACEMENT_LIMIT))
+    for k in TENSION_KEYS:
+        v = hv[f"peak_tension_n.{k}"]["relative_change"]
         rows.append(Row(f"halving_{k}", f"halving the element length: peak tension {k}", "change < 5 %",
-                        f"{100 * v:.1f} %", "—", "< 5 %", v < 0.05))
+                        f"{100 * v:.1f} %", "—", "< 5 %", v < convergence.PEAK_TENSION_LIMIT))
     er = energy_residual()
     rows.append(Row("energy", "energy balance, damping and drag off (0.1 s samples to line stretch + 0.1 s)",
                     "thrust work = ΔKE + ΔPE + strain + pay-out losses", f"worst residual {100 * er:.2f} %", "—",
@@ -340,7 +393,7 @@ def validation_rows() -> list[Row]:
                     "run on our model (linear EA, secant of the reconstructed curve, deployment peak per line); the "
                     "fixed point matches the curve's own secant at that load, so the shipped scenarios use the "
                     "force–strain curve directly"))
-    return rows + identified_rows()
+    return rows + flight_halving_rows() + identified_rows()
 
 
 def markdown(rows: list[Row], extra: str = "") -> str:
@@ -391,7 +444,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     rows = validation_rows()
     notes = Path(__file__).with_name("validation_notes.md")
-    extra = _run_table() + "\n" + resistance_scan_table() + ("\n" + notes.read_text() if notes.exists() else "")
+    extra = _run_table() + "\n" + resolution_table() + "\n" + resistance_scan_table() + ("\n" + notes.read_text() if notes.exists() else "")
     from chute_sim.poole.validation import section as seed001_section, validation_rows as seed001_rows
 
     rows001 = seed001_rows()  # issue 4: seed 001 flight tests, both deployment solvers (own section)

@@ -1,0 +1,98 @@
+"""Resolution checks: run a scenario again with finer elements and report what moved (issue 3 criteria).
+
+One comparison serves every solver path (plain deployment, seed-001 mortar chain, seed-002 recovery):
+:func:`compare_summaries` takes the default-resolution summary and the finer one and returns the
+relative change of each quantity, the limit it is held to (issue 3: peak tensions < 5 %, maximum
+displacement < 1 %; quantities without a criterion are reported with ``limit: null``) and the list of
+quantities that miss their limit. ``converged`` is true only when that list is empty.
+
+:func:`resolution_study` runs a scenario at several element-length scales for the validation table.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any, Callable, Iterable, Mapping
+
+from chute_sim.scenario import Scenario, scenario_from_dict
+
+PEAK_TENSION_LIMIT = 0.05  # issue 3: halving the element length changes the peak tensions by < 5 %
+DISPLACEMENT_LIMIT = 0.01  # issue 3: ... and the maximum displacement by < 1 %
+
+Runner = Callable[[Scenario], "tuple[dict[str, Any], Any]"]  # run_scenario / run_recovery / ...
+
+
+def relative_change(coarse: float | None, fine: float | None) -> float | None:
+    """``|coarse − fine| / |fine|`` (the finer run is the reference); ``None`` when either is missing."""
+    if coarse is None or fine is None:
+        return None
+    return abs(coarse - fine) / max(abs(fine), 1e-9)
+
+
+def with_element_length_scale(scenario: Scenario, factor: float) -> Scenario:
+    """The same scenario with every member's element length multiplied by ``factor`` (re-validated)."""
+    raw = copy.deepcopy(scenario.to_dict())
+    raw["numerics"]["element_length_scale"] = scenario.numerics["element_length_scale"] * factor
+    return scenario_from_dict(raw, f"{scenario.source_file} (element length × {factor:g})")
+
+
+def summary_value(summary: Mapping[str, Any], path: str) -> float | None:
+    """The number at a dotted path of a summary (``peak_tension_n.sling``); ``None`` if missing or null."""
+    node: Any = summary
+    for part in path.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            return None
+        node = node[part]
+    return None if node is None else float(node)
+
+
+def compare_summaries(run: Mapping[str, Any], reference: Mapping[str, Any], limits: Mapping[str, float | None],
+                      labels: tuple[str, str] = ("default", "fine")) -> dict[str, Any]:
+    """Relative change of every quantity in ``limits`` (dotted summary paths, e.g. ``peak_tension_n.sling``).
+
+    Returns ``{"changes": {path: {labels[0], labels[1], "relative_change", "limit"}}, "not_converged": [...],
+    "converged": bool}`` with ``reference`` as the denominator; a quantity missing from either summary
+    (``null``: does not apply) is left out of the verdict, and one whose limit is ``None`` is information.
+    """
+    changes: dict[str, dict[str, float | None]] = {}
+    missed = []
+    for path, limit in limits.items():
+        a, b = summary_value(run, path), summary_value(reference, path)
+        rc = relative_change(a, b)
+        changes[path] = {labels[0]: a, labels[1]: b, "relative_change": rc, "limit": limit}
+        if limit is not None and rc is not None and not rc < limit:
+            missed.append(path)
+    return {"changes": changes, "not_converged": missed, "converged": not missed}
+
+
+def peak_tension_limits(keys: Iterable[str]) -> dict[str, float]:
+    """Issue 3's 5 % limit for the peak tension of each member key."""
+    return {f"peak_tension_n.{k}": PEAK_TENSION_LIMIT for k in keys}
+
+
+def check_halving(scenario: Scenario, summary: Mapping[str, Any], run: Runner,
+                  limits: Mapping[str, float | None]) -> dict[str, Any]:
+    """Run ``scenario`` again at half the element length with ``run`` and compare (:func:`compare_summaries`)."""
+    fine, _ = run(with_element_length_scale(scenario, 0.5))
+    out = compare_summaries(summary, fine, limits)
+    out["element_length_scale"] = {"default": scenario.numerics["element_length_scale"],
+                                   "fine": 0.5 * scenario.numerics["element_length_scale"]}
+    return out
+
+
+def resolution_study(scenario: Scenario, scales: Iterable[float], run: Runner
+                     ) -> list[tuple[float, dict[str, Any]]]:
+    """``(scale, summary)`` of ``scenario`` run at each element-length scale (relative to its own)."""
+    return [(s, run(scenario if s == 1.0 else with_element_length_scale(scenario, s))[0]) for s in scales]
+
+
+def unconverged_messages(report: Mapping[str, Any], prefix: str = "") -> list[str]:
+    """One line per quantity that missed its limit in a report, or in a dict of named reports."""
+    if "changes" not in report:
+        return [m for name, sub in report.items() if isinstance(sub, Mapping)
+                for m in unconverged_messages(sub, f"{prefix}{name}: ")]
+    out = []
+    for path in report["not_converged"]:
+        c = report["changes"][path]
+        out.append(f"{prefix}{path} changed {100 * c['relative_change']:.1f} % (limit {100 * c['limit']:g} %)")
+    return out

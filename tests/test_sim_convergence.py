@@ -1,0 +1,94 @@
+"""Resolution checks (`chute_sim.convergence`, `chute-sim run --check-convergence`) on every solver path."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from chute_sim import convergence as cv
+from chute_sim.cli import main
+from chute_sim.scenario import ScenarioError, builtin_scenario_path, load_scenario
+from chute_sim.simulation import TENSION_KEYS
+
+
+def test_compare_summaries_flags_only_quantities_past_their_limit():
+    run = {"peak_tension_n": {"a": 106.0, "b": 104.0, "c": None}, "t_s": 2.0}
+    ref = {"peak_tension_n": {"a": 100.0, "b": 100.0, "c": 50.0}, "t_s": 1.0}
+    rep = cv.compare_summaries(run, ref, {"peak_tension_n.a": 0.05, "peak_tension_n.b": 0.05,
+                                          "peak_tension_n.c": 0.05, "t_s": None, "missing.key": 0.05})
+    assert rep["not_converged"] == ["peak_tension_n.a"], rep
+    assert rep["converged"] is False
+    assert rep["changes"]["peak_tension_n.a"] == {"default": 106.0, "fine": 100.0, "relative_change":
+                                                  pytest.approx(0.06), "limit": 0.05}
+    assert rep["changes"]["peak_tension_n.c"]["relative_change"] is None  # null: does not apply, no verdict
+    assert rep["changes"]["t_s"]["relative_change"] == pytest.approx(1.0)  # information only: no verdict
+    ok = cv.compare_summaries(run, ref, {"peak_tension_n.b": 0.05}, labels=("switched", "full_chain"))
+    assert ok["converged"] and set(ok["changes"]["peak_tension_n.b"]) == {"switched", "full_chain",
+                                                                           "relative_change", "limit"}
+
+
+def test_unconverged_messages_name_report_quantity_change_and_limit():
+    rep = {"element_halving": cv.compare_summaries({"x": 1.2}, {"x": 1.0}, {"x": 0.05}),
+           "other": cv.compare_summaries({"x": 1.0}, {"x": 1.0}, {"x": 0.05})}
+    assert cv.unconverged_messages(rep) == ["element_halving: x changed 20.0 % (limit 5 %)"]
+
+
+def test_element_length_scale_is_multiplied_and_revalidated():
+    sc = load_scenario(builtin_scenario_path("ground_10kg_p20"))
+    assert cv.with_element_length_scale(sc, 0.5).numerics["element_length_scale"] == pytest.approx(0.5)
+    assert sc.numerics["element_length_scale"] == 1.0  # the original is not touched
+    with pytest.raises(ScenarioError, match="element_length_scale"):
+        cv.with_element_length_scale(sc, 0.01)  # 0.01 is below the schema's 0.05
+
+
+def _run_checked(tmp_path, capsys, *args: str) -> tuple[dict, list[str]]:
+    js = tmp_path / "s.json"
+    assert main(["run", *args, "--check-convergence", "--summary-json", str(js)]) == 0
+    notes = [ln for ln in capsys.readouterr().err.splitlines() if "not converged" in ln]
+    return json.loads(js.read_text())["convergence"], notes
+
+
+def _verdict_consistent(rep: dict) -> None:
+    """Each limited quantity is in not_converged exactly when its change reaches the limit."""
+    for path, c in rep["changes"].items():
+        if c["limit"] is not None and c["relative_change"] is not None:
+            assert (c["relative_change"] >= c["limit"]) == (path in rep["not_converged"]), (path, c)
+    assert rep["converged"] == (not rep["not_converged"])
+
+
+def test_cli_ground_test_halving_reports_every_member_and_notes_the_misses(tmp_path, capsys):
+    rep, notes = _run_checked(tmp_path, capsys, "ground_10kg_p20")
+    assert set(rep["changes"]) == {*(f"peak_tension_n.{k}" for k in TENSION_KEYS), "rocket_max_displacement_m",
+                                   "t_line_stretch_s"}
+    assert rep["element_length_scale"] == {"default": 1.0, "fine": 0.5}
+    _verdict_consistent(rep)
+    assert len(notes) == len(rep["not_converged"])
+    for path in rep["not_converged"]:
+        assert any(path in n for n in notes), (path, notes)
+    # issue 3 criterion, met at default resolution (sim/VALIDATION.md): displacement moves < 1 %
+    assert rep["changes"]["rocket_max_displacement_m"]["relative_change"] < cv.DISPLACEMENT_LIMIT
+
+
+def test_cli_recovery_halving_checks_elements_not_only_the_descent_switch(tmp_path, capsys):
+    """Before, --check-convergence on a seed-002 scenario only compared the descent switch with the full chain."""
+    rep, notes = _run_checked(tmp_path, capsys, "uav_open_300m_p20")
+    half = rep["element_halving"]
+    assert half["element_length_scale"] == {"default": 1.0, "fine": 0.5}
+    for k in TENSION_KEYS:
+        assert half["changes"][f"peak_tension_n.{k}"]["fine"] > 0.0, k
+    _verdict_consistent(half)
+    assert len(notes) == len(half["not_converged"]) + len(rep["descent_switch_vs_full_chain"]["not_converged"])
+    # The hard-point load the loads node publishes is resolution-converged (issue 3's 5 % peak criterion).
+    hp = half["changes"]["peak_tension_n.vehicle_attachment"]
+    assert hp["relative_change"] < cv.PEAK_TENSION_LIMIT, hp
+    sw = rep["descent_switch_vs_full_chain"]["changes"]["touchdown_speed_mps"]
+    assert sw["switched"] > 0 and sw["full_chain"] > 0
+
+
+def test_cli_mortar_chain_halving(tmp_path, capsys):
+    rep, _ = _run_checked(tmp_path, capsys, "poole_bl2", "--solver", "chain")
+    assert set(rep["changes"]) == {"peak_tension_n.vehicle_attachment", "peak_tension_n.suspension_lines_total",
+                                   "t_line_stretch_s", "t_bag_strip_s"}
+    _verdict_consistent(rep)
+    assert rep["changes"]["t_line_stretch_s"]["relative_change"] < 0.01  # line stretch is resolution-stable
