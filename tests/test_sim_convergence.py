@@ -58,27 +58,34 @@ def _verdict_consistent(rep: dict) -> None:
 
 
 def test_cli_ground_test_halving_reports_every_member_and_notes_the_misses(tmp_path, capsys):
-    rep, notes = _run_checked(tmp_path, capsys, "ground_10kg_p20")
-    assert set(rep["changes"]) == {*(f"peak_tension_n.{k}" for k in TENSION_KEYS), "rocket_max_displacement_m",
-                                   "t_line_stretch_s"}
-    assert rep["element_length_scale"] == {"default": 1.0, "fine": 0.5}
-    _verdict_consistent(rep)
-    assert len(notes) == len(rep["not_converged"])
-    for path in rep["not_converged"]:
-        assert any(path in n for n in notes), (path, notes)
+    conv, notes = _run_checked(tmp_path, capsys, "ground_10kg_p20")
+    assert set(conv) == {"element_halving", "time_step_halving"}
+    for name, rep in conv.items():
+        assert set(rep["changes"]) == {*(f"peak_tension_n.{k}" for k in TENSION_KEYS), "rocket_max_displacement_m",
+                                       "t_line_stretch_s"}, name
+        _verdict_consistent(rep)
+        for path in rep["not_converged"]:
+            assert sum(f"{name}: {path}" in n for n in notes) == 1, (name, path, notes)
+    assert len(notes) == sum(len(rep["not_converged"]) for rep in conv.values())
+    assert conv["element_halving"]["refined"] == {"numerics_field": "element_length_scale", "default": 1.0,
+                                                  "fine": 0.5}
+    assert conv["time_step_halving"]["refined"] == {"numerics_field": "cfl_safety", "default": 0.5, "fine": 0.25}
     # issue 3 criterion, met at default resolution (sim/VALIDATION.md): displacement moves < 1 %
-    assert rep["changes"]["rocket_max_displacement_m"]["relative_change"] < cv.DISPLACEMENT_LIMIT
+    assert conv["element_halving"]["changes"]["rocket_max_displacement_m"]["relative_change"] < cv.DISPLACEMENT_LIMIT
+    # the step is converged: every peak and the displacement within the limits when dt is halved
+    assert conv["time_step_halving"]["converged"], conv["time_step_halving"]["not_converged"]
 
 
 def test_cli_recovery_halving_checks_elements_not_only_the_descent_switch(tmp_path, capsys):
     """Before, --check-convergence on a seed-002 scenario only compared the descent switch with the full chain."""
     rep, notes = _run_checked(tmp_path, capsys, "uav_open_300m_p20")
     half = rep["element_halving"]
-    assert half["element_length_scale"] == {"default": 1.0, "fine": 0.5}
+    assert half["refined"] == {"numerics_field": "element_length_scale", "default": 1.0, "fine": 0.5}
     for k in TENSION_KEYS:
         assert half["changes"][f"peak_tension_n.{k}"]["fine"] > 0.0, k
     _verdict_consistent(half)
-    assert len(notes) == len(half["not_converged"]) + len(rep["descent_switch_vs_full_chain"]["not_converged"])
+    assert len(notes) == sum(len(r["not_converged"]) for r in rep.values())
+    _verdict_consistent(rep["time_step_halving"])
     # The hard-point load the loads node publishes is resolution-converged (issue 3's 5 % peak criterion).
     hp = half["changes"]["peak_tension_n.vehicle_attachment"]
     assert hp["relative_change"] < cv.PEAK_TENSION_LIMIT, hp
@@ -87,7 +94,8 @@ def test_cli_recovery_halving_checks_elements_not_only_the_descent_switch(tmp_pa
 
 
 def test_cli_mortar_chain_halving(tmp_path, capsys):
-    rep, _ = _run_checked(tmp_path, capsys, "poole_bl2", "--solver", "chain")
+    conv, _ = _run_checked(tmp_path, capsys, "poole_bl2", "--solver", "chain")
+    rep = conv["element_halving"]
     assert set(rep["changes"]) == {"peak_tension_n.vehicle_attachment", "peak_tension_n.suspension_lines_total",
                                    "t_line_stretch_s", "t_bag_strip_s"}
     _verdict_consistent(rep)

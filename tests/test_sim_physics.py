@@ -115,7 +115,7 @@ def halving():
 
 
 def test_element_halving_max_displacement_within_1_percent(halving):
-    ch = halving["changes"]["rocket_max_displacement_m"]
+    ch = halving["element_halving"]["changes"]["rocket_max_displacement_m"]
     assert ch["relative_change"] < 0.01, (
         f"max displacement {ch['default']:.3f} m at the default elements, {ch['fine']:.3f} m at half: changed "
         f"{ch['relative_change']:.2%} (tol 1 %)")
@@ -124,7 +124,7 @@ def test_element_halving_max_displacement_within_1_percent(halving):
 @pytest.mark.parametrize("member", ["canopy", "suspension_line_each", "suspension_lines_total", "sling",
                                     "vehicle_attachment"])
 def test_element_halving_peak_tension_within_5_percent(halving, member):
-    ch = halving["changes"][f"peak_tension_n.{member}"]
+    ch = halving["element_halving"]["changes"][f"peak_tension_n.{member}"]
     assert ch["relative_change"] < 0.05, (
         f"peak tension of {member}: {ch['default']:.0f} N at the default elements, {ch['fine']:.0f} N at half, "
         f"changed {ch['relative_change']:.2%} (tol 5 %)")
@@ -135,7 +135,7 @@ def test_element_halving_peak_tension_within_5_percent(halving, member):
                    "element length (≈ 6.5 % on halving at default resolution)")
 def test_element_halving_peak_tension_extraction_line_within_5_percent(halving):
     member = "extraction_line"
-    ch = halving["changes"][f"peak_tension_n.{member}"]
+    ch = halving["element_halving"]["changes"][f"peak_tension_n.{member}"]
     assert ch["relative_change"] < 0.05, (
         f"peak tension of {member}: {ch['default']:.0f} N at the default elements, {ch['fine']:.0f} N at half, "
         f"changed {ch['relative_change']:.2%} (tol 5 %)")

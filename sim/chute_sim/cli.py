@@ -153,9 +153,10 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--history", metavar="F.csv", help="write the time history as CSV")
     run.add_argument("--plot", metavar="DIR", help="write PNG plots (seed 000 Figs 15, 16, 18, 20)")
     run.add_argument("--check-convergence", action="store_true",
-                     help="re-run with half the element length and report the changes (`convergence` in the "
-                          "summary; a note on stderr for each peak that moves by 5 %% or more); recovery "
-                          "scenarios also compare the descent switch with the full chain")
+                     help="re-run with half the element length, and with half the time step, and report the "
+                          "changes (`convergence` in the summary; a note on stderr for each quantity past its "
+                          "limit: peaks 5 %%, displacement 1 %%); recovery scenarios also compare the descent "
+                          "switch with the full chain, Poole runs double the stations instead")
     run.add_argument("--solver", choices=("chain", "poole"),
                      help="mortar scenarios: override the scenario's `solver` (chain model or Poole reference)")
     run.add_argument("--profile-times", metavar="T1,T2,..",

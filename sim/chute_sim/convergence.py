@@ -29,11 +29,22 @@ def relative_change(coarse: float | None, fine: float | None) -> float | None:
     return abs(coarse - fine) / max(abs(fine), 1e-9)
 
 
+#: What a refinement halves: the numerics field and how the report names it.
+REFINEMENTS = {"element_halving": "element_length_scale",  # every member's element length (issue 3)
+               "time_step_halving": "cfl_safety"}  # the explicit step, dt = cfl_safety × per-element CFL bound
+
+
+def with_numerics_factor(scenario: Scenario, field: str, factor: float) -> Scenario:
+    """The same scenario with ``numerics.<field>`` multiplied by ``factor`` (re-validated: a result outside
+    the schema's range is a :class:`chute_sim.scenario.ScenarioError` naming the field)."""
+    raw = copy.deepcopy(scenario.to_dict())
+    raw["numerics"][field] = scenario.numerics[field] * factor
+    return scenario_from_dict(raw, f"{scenario.source_file} ({field} × {factor:g})")
+
+
 def with_element_length_scale(scenario: Scenario, factor: float) -> Scenario:
     """The same scenario with every member's element length multiplied by ``factor`` (re-validated)."""
-    raw = copy.deepcopy(scenario.to_dict())
-    raw["numerics"]["element_length_scale"] = scenario.numerics["element_length_scale"] * factor
-    return scenario_from_dict(raw, f"{scenario.source_file} (element length × {factor:g})")
+    return with_numerics_factor(scenario, "element_length_scale", factor)
 
 
 def summary_value(summary: Mapping[str, Any], path: str) -> float | None:
@@ -70,14 +81,25 @@ def peak_tension_limits(keys: Iterable[str]) -> dict[str, float]:
     return {f"peak_tension_n.{k}": PEAK_TENSION_LIMIT for k in keys}
 
 
-def check_halving(scenario: Scenario, summary: Mapping[str, Any], run: Runner,
-                  limits: Mapping[str, float | None]) -> dict[str, Any]:
-    """Run ``scenario`` again at half the element length with ``run`` and compare (:func:`compare_summaries`)."""
-    fine, _ = run(with_element_length_scale(scenario, 0.5))
+def check_halving(scenario: Scenario, summary: Mapping[str, Any], run: Runner, limits: Mapping[str, float | None],
+                  refinement: str = "element_halving") -> dict[str, Any]:
+    """Run ``scenario`` again with the :data:`REFINEMENTS` field halved and compare (:func:`compare_summaries`).
+
+    The report names what was halved: ``{"numerics_field": ..., "default": ..., "fine": ...}`` under ``refined``.
+    """
+    field = REFINEMENTS[refinement]
+    fine, _ = run(with_numerics_factor(scenario, field, 0.5))
     out = compare_summaries(summary, fine, limits)
-    out["element_length_scale"] = {"default": scenario.numerics["element_length_scale"],
-                                   "fine": 0.5 * scenario.numerics["element_length_scale"]}
+    out["refined"] = {"numerics_field": field, "default": scenario.numerics[field],
+                      "fine": 0.5 * scenario.numerics[field]}
     return out
+
+
+def check_refinements(scenario: Scenario, summary: Mapping[str, Any], run: Runner,
+                      limits: Mapping[str, float | None]) -> dict[str, dict[str, Any]]:
+    """Element halving and time-step halving, both against the same ``limits`` (issue 3: "state that the
+    run is converged")."""
+    return {name: check_halving(scenario, summary, run, limits, name) for name in REFINEMENTS}
 
 
 def resolution_study(scenario: Scenario, scales: Iterable[float], run: Runner

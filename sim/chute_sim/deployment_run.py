@@ -195,4 +195,5 @@ class DeploymentCli:
         f, _, _ = run_deployment(fine, summary["solver"])
         limits: dict[str, float | None] = {**cv.peak_tension_limits(("vehicle_attachment", "suspension_lines_total")),
                                            "t_line_stretch_s": None, "t_bag_strip_s": None}
-        return cv.compare_summaries(summary, f, limits)
+        return {"element_halving" if summary["solver"] == "chain" else "station_doubling":
+                cv.compare_summaries(summary, f, limits)}

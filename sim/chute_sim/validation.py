@@ -368,7 +368,7 @@ def validation_rows() -> list[Row]:
     for kind in ("payout", "deployment"):
         rows.extend(_trend_rows(kind))
     rows.append(_strength_row("strength", "shipped model (Poole's F_re)", summary))
-    hv = halving()["changes"]
+    hv = halving()["element_halving"]["changes"]
     disp = hv["rocket_max_displacement_m"]["relative_change"]
     rows.append(Row("halving_disp", "halving the element length: maximum displacement", "change < 1 %",
                     f"{100 * disp:.3f} %", "—", "< 1 %", disp < convergence.DISPLACEMENT_LIMIT))
@@ -376,6 +376,14 @@ def validation_rows() -> list[Row]:
         v = hv[f"peak_tension_n.{k}"]["relative_change"]
         rows.append(Row(f"halving_{k}", f"halving the element length: peak tension {k}", "change < 5 %",
                         f"{100 * v:.1f} %", "—", "< 5 %", v < convergence.PEAK_TENSION_LIMIT))
+    ts = halving()["time_step_halving"]
+    peak_ch = {k: ts["changes"][f"peak_tension_n.{k}"]["relative_change"] for k in TENSION_KEYS}
+    worst = max(peak_ch, key=peak_ch.get)
+    rows.append(Row("timestep_halving", "halving the time step (numerics.cfl_safety 0.5 → 0.25): peak tensions and "
+                    "maximum displacement", "the run is converged (issue 3: peaks < 5 %, displacement < 1 %)",
+                    f"worst peak {worst} {100 * peak_ch[worst]:.2f} %, displacement "
+                    f"{100 * ts['changes']['rocket_max_displacement_m']['relative_change']:.3f} %", "—",
+                    "< 5 % / < 1 %", ts["converged"]))
     er = energy_residual()
     rows.append(Row("energy", "energy balance, damping and drag off (0.1 s samples to line stretch + 0.1 s)",
                     "thrust work = ΔKE + ΔPE + strain + pay-out losses", f"worst residual {100 * er:.2f} %", "—",
