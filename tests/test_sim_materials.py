@@ -48,3 +48,21 @@ def test_stiffness_iteration_reports_non_convergence():
     flip = iter([5.0, 500.0] * 20)
     it = select_secant_stiffness(c, lambda ea: next(flip), max_iterations=6)
     assert not it.converged and len(it.history) == 6
+
+
+def test_chain_stiffness_iteration_runs_the_member_with_the_secant_it_picks():
+    """`secant_stiffness_for` on the chain: each run must use the linear EA it was given (it once ran the default
+    curve every time, so the peak never moved and the iteration "converged" after two identical runs)."""
+    from chute_sim.scenario import builtin_scenario_path, load_scenario
+    from chute_sim.simulation import secant_stiffness_for
+
+    sc = load_scenario(builtin_scenario_path("ground_10kg_p20"))
+    user_curve = ForceStrainCurve(np.array([0.0, 0.01, 0.05, 0.15]), np.array([0.0, 20.0, 300.0, 1500.0]))
+    for crv in (None, user_curve):
+        it = secant_stiffness_for(sc, "suspension_lines", "deployment", curve=crv, max_iterations=15)
+        peaks = [p for _, _, p in it.history]
+        assert len({round(p, 3) for p in peaks[:2]}) == 2, f"the first two EAs gave the same peak: {it.history}"
+        assert it.converged and abs(peaks[-1] - peaks[-2]) < 0.1, it.history
+        used = user_curve if crv is not None else sc.member("suspension_lines").curve()
+        # fixed point: the EA of the last run is the curve's secant at the peak assumed for it
+        assert it.history[-1][1] == pytest.approx(used.secant_ea_n(it.history[-1][0]), rel=1e-9)

@@ -542,7 +542,7 @@ def secant_stiffness_for(scenario: Scenario, member: str = "suspension_lines", p
     def run(ea: float) -> float:
         raw = copy.deepcopy(base)
         raw["train"][member]["ea_n"] = ea
-        raw["train"][member].pop("force_strain", None)
+        raw["train"][member]["force_strain"] = None  # null = linear EA (a missing key would get the default curve)
         s, _ = run_scenario(scenario_from_dict(raw, scenario.source_file + f" (EA {ea:.1f} N)"))
         return s[key][mkey] / n
 

@@ -398,9 +398,11 @@ def validation_rows() -> list[Row]:
                     f"{len(it.history)} iterations → {it.peak_n:.1f} N/line, EA {it.ea_n:.0f} N, "
                     f"{'converged' if it.converged else 'not converged'}", "—", "converges (|Δpeak| < 0.1 N)",
                     it.converged,
-                    "run on our model (linear EA, secant of the reconstructed curve, deployment peak per line); the "
-                    "fixed point matches the curve's own secant at that load, so the shipped scenarios use the "
-                    "force–strain curve directly"))
+                    "run on our model (linear EA = secant of the reconstructed curve, deployment peak per line). "
+                    f"The linear fixed point is {it.peak_n:.0f} N/line where the full curve gives "
+                    f"{summary('ground_10kg_p20')['deployment_peak_tension_n']['suspension_line_each']:.0f} N/line "
+                    "(one linear secant does not reproduce the hardening curve's snatch), so the shipped "
+                    "scenarios use the force–strain curve directly"))
     return rows + flight_halving_rows() + identified_rows()
 
 
