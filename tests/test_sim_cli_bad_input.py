@@ -7,6 +7,7 @@ missing paths and names, cross-section mistakes that used to be ignored or end i
 
 from __future__ import annotations
 
+import json
 import subprocess
 from pathlib import Path
 
@@ -82,6 +83,19 @@ CASES = {
                                   ["'line_profiles.times_s'", "['x']", "numbers (s)"]),
     "profile_times_negative": (_poole(line_profiles={"times_s": [-1.0]}),
                                ["'line_profiles.times_s'", "-1.0", "≥ 0 s"]),
+    # found by an audit: these ran (exit 0) with NaN masses / a massless half canopy / the last block winning
+    "canopy_massless": ("name: x\nvehicle: {kind: ground}\ntrain: {canopy: {mass_distribution: [[0, 0], [1, 0]]}}\n",
+                        ["'train.canopy.mass_distribution'", "relative densities > 0"]),
+    "canopy_massless_half": ("name: x\nvehicle: {kind: ground}\ntrain: {canopy: {folds: [], mass_distribution: "
+                             "[[0, 0], [0.5, 0], [0.51, 1], [1, 1]]}}\n",
+                             ["'train.canopy.mass_distribution'", "relative densities > 0"]),
+    "duplicate_key": ("name: x\nvehicle: {kind: ground}\nrocket: {temperature_c: -40}\nrocket: {launch_angle_deg: 80}\n",
+                      ["not valid YAML", "line 4, column 1", "duplicate key 'rocket'", "first given at line 3"]),
+    "ground_fired_into_ground": ("name: x\nvehicle: {kind: ground}\nrocket: {launch_angle_deg: -90}\n",
+                                 ["'rocket.launch_angle_deg'", "-90", "(0, 180) deg"]),
+    "temperature_beyond_physical_extrapolation": (
+        "name: x\nvehicle: {kind: ground}\nrocket: {temperature_c: 140, allow_temperature_extrapolation: true}\n",
+        ["'rocket.temperature_c'", "140", "burn_time_s", "-89…123 °C"]),
 }
 
 
@@ -192,3 +206,18 @@ def test_shipped_name_with_yaml_suffix_runs(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert main(["run", "ground_10kg_p20.yaml", "--summary-json", "out/s.json"]) == 0
     assert (tmp_path / "out" / "s.json").stat().st_size > 100  # out/ did not exist: created
+
+
+def test_extrapolated_temperature_runs_but_says_so(tmp_path, capsys):
+    p = tmp_path / "hot.yaml"
+    p.write_text("name: hot\nvehicle: {kind: ground}\nrocket: {temperature_c: 60, allow_temperature_extrapolation: true}\n"
+                 "numerics: {t_end_s: 0.2}\n")
+    js = tmp_path / "s.json"
+    rc, err = _run(["run", str(p), "--summary-json", str(js)], capsys)
+    assert rc == 0, err
+    assert "60 °C is outside seed 000's tested −40…+45 °C" in err and "extrapolated" in err, err
+    r = json.loads(js.read_text())["rocket"]
+    assert r["temperature_c"] == 60.0 and r["temperature_extrapolated"] is True, r
+    rc, err = _run(["run", "ground_10kg_p45", "--summary-json", str(js)], capsys)
+    assert rc == 0 and "extrapolated" not in err, err
+    assert json.loads(js.read_text())["rocket"]["temperature_extrapolated"] is False

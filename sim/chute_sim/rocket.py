@@ -25,7 +25,8 @@ between its neighbours' parameters. Temperatures outside −40…+45 °C are ref
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -76,9 +77,34 @@ def table3_parameters(temperature_c: float, allow_extrapolation: bool = False) -
 
     p = ThrustParameters(interp(TABLE3_PEAK_N), interp(TABLE3_AVERAGE_N), interp(TABLE3_PEAK_TIME_S),
                          interp(TABLE3_BURN_TIME_S))
-    if min(p.peak_n, p.average_n, p.peak_time_s, p.burn_time_s) <= 0 or p.average_n >= p.peak_n:
-        raise ValueError(f"rocket temperature_c={t:g} °C: extrapolated thrust parameters not physical: {p}")
+    bad = [f"{k} = {v:.4g}" for k, v in asdict(p).items() if v <= 0]
+    if p.average_n >= p.peak_n:
+        bad.append(f"average_n {p.average_n:.4g} ≥ peak_n {p.peak_n:.4g}")
+    if bad:
+        lo_ok, hi_ok = physical_extrapolation_range_c()
+        raise ValueError(f"rocket temperature_c={t:g} °C: the extrapolated Table 3 is not physical there "
+                         f"({', '.join(bad)}); expected {math.ceil(lo_ok)}…{math.floor(hi_ok)} °C even with extrapolation")
     return p
+
+
+def physical_extrapolation_range_c() -> tuple[float, float]:
+    """Temperatures (°C) between which the linear extension of Table 3's end segments keeps every parameter
+    positive and the average below the peak (what :func:`table3_parameters` accepts when extrapolating)."""
+    tc = TABLE3_TEMPERATURE_C
+    columns = [TABLE3_PEAK_N, TABLE3_AVERAGE_N, TABLE3_PEAK_TIME_S, TABLE3_BURN_TIME_S,
+               TABLE3_PEAK_N - TABLE3_AVERAGE_N]  # each must stay > 0
+
+    def limit(i: int, toward: float) -> float:  # where the end segment i..i+1, extended toward ±inf, hits 0
+        out = toward
+        for v in columns:
+            slope = (v[i + 1] - v[i]) / (tc[i + 1] - tc[i])
+            if slope != 0.0:
+                zero = tc[i] - v[i] / slope
+                if (zero - tc[i]) * toward > 0 and abs(zero) < abs(out):
+                    out = zero
+        return out
+
+    return float(limit(0, -np.inf)), float(limit(len(tc) - 2, np.inf))
 
 
 @dataclass(frozen=True)

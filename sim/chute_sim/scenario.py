@@ -441,6 +441,10 @@ def scenario_from_dict(raw: dict[str, Any], source: str = "<dict>") -> Scenario:
                             f"environment.ground_altitude_m = {env['ground_altitude_m']} m")
     veh["flight_path_angle_rad"] = math.radians(veh.pop("flight_path_angle_deg"))
     roc = _section(raw.get("rocket"), "rocket", SCHEMA["rocket"], source, "rocket.")
+    if veh["kind"] == "ground" and not 0.0 < roc["launch_angle_deg"] < 180.0:
+        raise ScenarioError(f"{source}: field 'rocket.launch_angle_deg' = {roc['launch_angle_deg']!r}: expected "
+                            "(0, 180) deg above the ground for vehicle.kind ground (at or below the horizon the "
+                            "rocket flies into the ground)")
     roc["launch_angle_rad"] = math.radians(roc.pop("launch_angle_deg"))
     try:
         rocket_mod.table3_parameters(roc["temperature_c"], roc["allow_temperature_extrapolation"])
@@ -473,9 +477,10 @@ def scenario_from_dict(raw: dict[str, Any], source: str = "<dict>") -> Scenario:
             m["folds"] = _folds(m["folds"] or [], f"train.{name}.folds", source)
             md = m["mass_distribution"]
             if md is not None and (md[0][0] != 0.0 or md[-1][0] != 1.0 or any(
-                    b[0] <= a[0] for a, b in zip(md, md[1:])) or any(r[1] < 0 for r in md)):
+                    b[0] <= a[0] for a, b in zip(md, md[1:])) or any(not r[1] > 0 for r in md)):
                 raise ScenarioError(f"{source}: field 'train.canopy.mass_distribution' = {md!r}: expected "
-                                    "fractions increasing from 0 to 1 with relative densities ≥ 0")
+                                    "fractions increasing from 0 to 1 with relative densities > 0 (every part of "
+                                    "the canopy has mass)")
         if m["force_strain"] is not None:
             try:
                 materials.ForceStrainCurve([p[0] for p in m["force_strain"]], [p[1] for p in m["force_strain"]])
@@ -505,6 +510,25 @@ def _yaml_problem(exc: yaml.YAMLError) -> str:
     return where + " ".join(what.split())
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, except that a key given twice in one mapping is an error (the plain loader keeps
+    the last value silently: a second ``rocket:`` block would wipe the first one's temperature)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen: dict[Any, Any] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                first = seen.setdefault(key, key_node.start_mark)
+            except TypeError:  # unhashable key: let the base class report it
+                continue
+            if first is not key_node.start_mark:
+                raise yaml.constructor.ConstructorError(
+                    f"first given at line {first.line + 1}, column {first.column + 1}", None,
+                    f"found duplicate key {key!r}", key_node.start_mark)
+        return super().construct_mapping(node, deep=deep)
+
+
 def read_scenario_yaml(path: str | Path) -> Any:
     """The parsed YAML of a scenario file; a missing file or bad YAML is a ScenarioError naming the file."""
     p = Path(path)
@@ -520,7 +544,7 @@ def read_scenario_yaml(path: str | Path) -> Any:
     except OSError as exc:
         raise ScenarioError(f"{p}: cannot read the scenario file: {exc.strerror or exc}") from None
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as exc:
         raise ScenarioError(f"{p}: not valid YAML: {_yaml_problem(exc)}") from None
 

@@ -440,6 +440,16 @@ class Simulation:
         peak["vehicle_attachment"], when["vehicle_attachment"] = float(f_anchor), float(t_anchor)
         return {k: peak[k] for k in TENSION_KEYS}, {k: when[k] for k in TENSION_KEYS}
 
+    def _rocket_summary(self) -> dict[str, Any]:
+        """Table-3 parameters of the thrust curve flown, its temperature and whether it was extrapolated."""
+        if not hasattr(self.device, "curve"):
+            return {}
+        from chute_sim.rocket import TABLE3_TEMPERATURE_C
+
+        t_c = float(self.scenario.rocket["temperature_c"])
+        return {**asdict(self.device.curve.parameters), "temperature_c": t_c,
+                "temperature_extrapolated": not TABLE3_TEMPERATURE_C[0] <= t_c <= TABLE3_TEMPERATURE_C[-1]}
+
     def summary(self) -> dict[str, Any]:
         """Summary dict (keys listed in issue 3; per-member peaks, margins of safety, events, numerics).
 
@@ -486,12 +496,21 @@ class Simulation:
             "t_peak_vehicle_load_factor_s": None if self.ground else float(s[tr.S_T_LOADF_MAX]),
             "margin_of_safety": margin,
             "events": self.events(),
-            "rocket": asdict(self.device.curve.parameters) if hasattr(self.device, "curve") else {},
+            "rocket": self._rocket_summary(),
             "numerics": {**self.numerics_info, "steps": int(s[tr.S_NSTEPS]),
                          "compression_count": int(s[tr.S_COMPRESSION]), "nan": bool(s[tr.S_NAN] > 0),
                          "stable": "dt = cfl_safety x per-element CFL/Gershgorin bound (stable by construction)"},
             "energy_j": self.energy_terms(),
         }
+
+
+def rocket_temperature_note(summary: dict[str, Any]) -> str | None:
+    """The warning a run outside seed 000's tested temperatures carries (``None`` inside −40…+45 °C)."""
+    r = summary.get("rocket") or {}
+    if not r.get("temperature_extrapolated"):
+        return None
+    return (f"rocket at {r['temperature_c']:g} °C is outside seed 000's tested −40…+45 °C: its thrust is "
+            "extrapolated from Table 3 (rocket.allow_temperature_extrapolation), not measured")
 
 
 def run_scenario(scenario: Scenario, canopy_aero: tr.CanopyAero | None = None,

@@ -453,7 +453,8 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 continue
             nodes[i, NX] += nodes[i, NVX] * dt
             nodes[i, NZ] += nodes[i, NVZ] * dt
-            if not (np.isfinite(nodes[i, NX]) and np.isfinite(nodes[i, NZ])):
+            if not (np.isfinite(nodes[i, NX]) and np.isfinite(nodes[i, NZ]) and np.isfinite(nodes[i, NVX])
+                    and np.isfinite(nodes[i, NVZ])):
                 sc[S_NAN] = 1.0
         if in_tube:
             rx = nodes[0, NX] - nodes[a_i, NX]
@@ -657,6 +658,11 @@ class Train:
                 if spec.mass_kg is None and spec.linear_density_kg_m is None:
                     raise ValueError(f"train.{spec.name}: needs mass_kg or linear_density_kg_m")
                 me = canopy_element_masses(spec, edges)
+                empty = np.flatnonzero(~(np.isfinite(me) & (me > 0.0)))
+                if empty.size:  # a massless node has no finite acceleration (and no CFL bound)
+                    raise ValueError(f"train.{spec.name}.mass_distribution: elements {empty[0]}..{empty[-1]} "
+                                     f"({edges[empty[0]]:.2f}–{edges[empty[-1] + 1]:.2f} m from the apex) get no mass; "
+                                     "expected a relative density > 0 along the whole canopy")
             else:
                 me = np.full(n_el, spec.linear_density_kg_m * spec.n_lines * spec.length_m / n_el)
             curve = spec.curve()
