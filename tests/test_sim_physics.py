@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 
 from chute_sim import train as tr
+from chute_sim import validation
 from chute_sim.scenario import MemberSpec, builtin_scenario_path, load_scenario, scenario_from_dict
 from chute_sim.simulation import Simulation, convergence_check, run_scenario
 
-SHIPPED = ["ground_10kg_p20", "ground_10kg_m40", "ground_10kg_p45", "ground_20kg_p20", "uav_300m_35mps"]
+SHIPPED = list(validation.SEED000_SCENARIOS)
 
 
 def _raw(name: str) -> dict:
@@ -66,21 +67,21 @@ def _energy_scenario(name: str = "ground_10kg_p20"):
     return scenario_from_dict(raw)
 
 
-@pytest.mark.parametrize("name", ["ground_10kg_p20", "ground_20kg_p20"])
+@pytest.mark.parametrize("name", validation.SEED000_SCENARIOS)
 def test_energy_balance_without_damping(name):
-    """thrust work = ΔKE + ΔPE + strain energy + pay-out losses (½m'u³ + F_re u), within 1 %."""
-    sim = Simulation(_energy_scenario(name))
+    """thrust work = ΔKE + ΔPE + strain energy + pay-out losses (½m'u³ + F_re u), within 1 %, every 1 ms from 1 J of
+    thrust work to 0.1 s after line stretch (validation.energy_residual; it once sampled every 0.1 s, which missed
+    2.9 % spikes of mis-booked pay-out kinetic energy)."""
+    worst, t_s = validation.energy_residual(name)
+    assert worst <= 0.01, f"{name}: energy residual {worst:.2%} of the thrust work at t = {t_s:.3f} s (tol 1 %)"
+
+
+def test_energy_terms_are_zero_for_what_is_switched_off():
+    sim = Simulation(_energy_scenario("ground_10kg_p20"))
     sim.fire()
-    checked = 0
-    for t_s in np.arange(0.1, 1.51, 0.1):
-        sim.advance_to(float(t_s))
-        e = sim.energy_terms()
-        assert e["damping_loss"] == 0.0 and e["drag_loss"] == 0.0
-        assert abs(e["residual"]) <= 0.01 * e["thrust_work"], (
-            f"{name} t={t_s:.1f}s: thrust work {e['thrust_work']:.1f} J, stored+lost "
-            f"{e['thrust_work'] - e['residual']:.1f} J, residual {e['residual']:.1f} J > 1 %")
-        checked += 1
-    assert sim.train.stretched and checked == 15
+    sim.advance_to(0.9)
+    e = sim.energy_terms()
+    assert sim.train.stretched and e["damping_loss"] == 0.0 and e["drag_loss"] == 0.0 and e["thrust_work"] > 1e4
 
 
 def test_momentum_is_conserved():
@@ -143,19 +144,27 @@ def test_element_halving_peak_tension_extraction_line_within_5_percent(halving):
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_no_nan_no_compression(name):
+    """No NaN anywhere; tension ≥ 0; and every element shorter than its rest length carries exactly nothing
+    (checked on the kernel's own strains, and required to happen: the train does go slack in places)."""
     sim = Simulation(load_scenario(builtin_scenario_path(name)))
     sim.fire()
-    min_t = np.inf
+    min_t, slack_seen = np.inf, 0
     while sim.time_since_fire_s < sim.scenario.numerics["t_end_s"] - 1e-9:
         sim.step(0.01)
         snap = sim.snapshot()
-        assert np.all(np.isfinite(snap.train.node_x_m)) and np.all(np.isfinite(snap.train.node_z_m))
-        assert np.all(np.isfinite(snap.train.element_tension_n))
+        nodes = sim.train.nodes[:, [tr.NX, tr.NZ, tr.NVX, tr.NVZ, tr.NM]]
+        assert np.all(np.isfinite(nodes)), "NaN/inf in node position, velocity or mass"
+        assert np.all(np.isfinite(snap.train.element_tension_n)) and np.all(np.isfinite(snap.train.element_strain))
+        slack = snap.train.element_strain < 0.0
+        assert np.all(snap.train.element_tension_n[slack] == 0.0), "a slack element carries tension"
+        slack_seen += int(slack.sum())
         min_t = min(min_t, float(snap.train.element_tension_n.min()))
     s = sim.summary()
     assert min_t >= 0.0, f"compression {min_t} N"
+    assert slack_seen > 0, "no element ever went slack: the tension-only check above was not exercised"
     assert s["numerics"]["compression_count"] == 0 and not s["numerics"]["nan"]
     assert s["t_line_stretch_s"] is not None
+    assert all(np.isfinite(v) for v in s["energy_j"].values()), s["energy_j"]
 
 
 def test_time_step_is_per_element_cfl():

@@ -389,12 +389,17 @@ class Simulation:
         ke0 = getattr(self, "_ke0", 0.0)
         ke -= ke0
         if self.fired and not t.stretched and t.sc[tr.S_INTUBE] < 0.5:
-            # material in the mouth segment moves at v_anchor + u ê; its mass is still booked in the anchor
+            # Material already out of the mouth but not yet released as a node: mass m_seg (still booked in
+            # the anchor, at v_anchor) carrying the momentum P the m′u² flux handed to it along ê (S_PACC, the
+            # momentum its node gets at release). Its kinetic energy beyond the anchor's share is
+            # P (v_anchor·ê) + P²/(2 m_seg); taking ½ m_seg u² at the current pay-out speed instead
+            # misbooks material picked up at an earlier, different u (up to 2.9 % of the thrust work).
             k = t.n_free - 1
             m_seg = t.elems[k, tr.EMPAY] / (1.0 + t.sc[tr.S_EPSB]) * t.sc[tr.S_LAM]
-            u = t.sc[tr.S_UPAY]
+            p_rel = t.sc[tr.S_PACC]
             va = t.nodes[-1, [tr.NVX, tr.NVZ]]
-            ke += m_seg * (u * (va[0] * t.sc[tr.S_EX] + va[1] * t.sc[tr.S_EZ]) + 0.5 * u * u)
+            if m_seg > 0.0:
+                ke += p_rel * (va[0] * t.sc[tr.S_EX] + va[1] * t.sc[tr.S_EZ]) + 0.5 * p_rel * p_rel / m_seg
         return {"thrust_work": float(e[tr.E_THRUST]), "external_work": float(e[tr.E_EXT]), "kinetic": ke,
                 "potential": pe, "strain": se, "drag_loss": float(e[tr.E_DRAG]), "damping_loss": float(e[tr.E_DAMP]),
                 "payout_loss": float(payout_loss), "payout_work": float(e[tr.E_PAYOUT_WORK]),

@@ -75,7 +75,10 @@ NX, NZ, NVX, NVZ, NM, NCDA, NFX, NFZ, NREL = range(9)
 NMA, NAX, NAZ = 9, 10, 11
 # velocity before the last kick (symplectic Euler stores v at half steps; diagnostics average the two)
 NVXO, NVZO = 12, 13
-N_NODE_COLS = 14  # node array width (columns above)
+# external force (thrust on the head + NFX/NFZ) at the previous kick: work is booked between time levels
+# as ½ (F_prev + F) · v_drift dt, the convention under which ½ m v̄² at the force level balances it (2nd order)
+NFXO, NFZO = 14, 15
+N_NODE_COLS = 16  # node array width (columns above)
 # Element array columns
 EL0, EEA, ECD, EMPAY, EFRE, ENL, ECS, ECL, ET, EEPS, EDRAG, EMLIN, ESEG, ESLOPE, EBVC, EFRIC = range(16)
 N_ELEM_COLS = 16  # ESEG/ESLOPE/EBVC: cached curve segment, its slope (N per line) and bulk-viscosity coefficient
@@ -84,8 +87,9 @@ N_ELEM_COLS = 16  # ESEG/ESLOPE/EBVC: cached curve segment, its slope (N per lin
  S_GROUND_Z, S_THRUST_MODE, S_PINNED, S_EPSW, S_DT, S_HEAD_BASE_M, S_DISP, S_DISPMAX, S_T_DISPMAX, S_TB,
  S_FANCH, S_LOADF, S_LOADF_MAX, S_T_LOADF_MAX, S_FANCH_MAX, S_T_FANCH_MAX, S_THRUST, S_RHO_Z0, S_RHO_DZ,
  S_THRUST_DT, S_DRAG_ON, S_DAMP_ON, S_UPAY, S_NSTEPS, S_ANCH_FX, S_ANCH_FZ, S_NAN, S_COMPRESSION,
- S_TEXIT, S_LAUNCH_REL, S_FANCH_DEP, S_T_FANCH_DEP, S_BULKVISC, S_PACC, S_EPSB, S_FANCH_PRE, S_T_FANCH_PRE) = range(50)
-N_SCALARS = 56  # scalar array length: 50 named slots, spares, S_WIND last
+ S_TEXIT, S_LAUNCH_REL, S_FANCH_DEP, S_T_FANCH_DEP, S_BULKVISC, S_PACC, S_EPSB, S_FANCH_PRE, S_T_FANCH_PRE,
+ S_THRUST_PX, S_THRUST_PZ) = range(52)
+N_SCALARS = 56  # scalar array length: 52 named slots, spares, S_WIND last
 S_WIND = N_SCALARS - 1  # horizontal wind (m/s, +x) for drag and added mass; set by the canopy-aero plug-in
 # Energy slots (J)
 (E_THRUST, E_DRAG, E_DAMP, E_PAYOUT_WORK, E_PAYOUT_MODEL, E_INJECTED_KE, E_GROUND, E_EXT, E_TUBE,
@@ -431,11 +435,18 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 ax, az = fx[i] / m, fz[i] / m
             nodes[i, NVX] += ax * dt
             nodes[i, NVZ] += az * dt
+            # work from the previous time level to this one: trapezoid in force × the drift velocity that
+            # moved the node there (v before this kick), consistent with kinetic_potential_kernel's ½ m v̄²
             if i == 0:
-                energy[E_THRUST] += thrust * (tdx * 0.5 * (vx_old + nodes[0, NVX]) + tdz * 0.5 * (vz_old + nodes[0, NVZ])) * dt
-            if nodes[i, NFX] != 0.0 or nodes[i, NFZ] != 0.0:
-                energy[E_EXT] += (nodes[i, NFX] * 0.5 * (vx_old + nodes[i, NVX])
-                                  + nodes[i, NFZ] * 0.5 * (vz_old + nodes[i, NVZ])) * dt
+                energy[E_THRUST] += 0.5 * ((sc[S_THRUST_PX] + thrust * tdx) * vx_old
+                                           + (sc[S_THRUST_PZ] + thrust * tdz) * vz_old) * dt
+                sc[S_THRUST_PX] = thrust * tdx
+                sc[S_THRUST_PZ] = thrust * tdz
+            if nodes[i, NFX] != 0.0 or nodes[i, NFZ] != 0.0 or nodes[i, NFXO] != 0.0 or nodes[i, NFZO] != 0.0:
+                energy[E_EXT] += 0.5 * ((nodes[i, NFXO] + nodes[i, NFX]) * vx_old
+                                        + (nodes[i, NFZO] + nodes[i, NFZ]) * vz_old) * dt
+            nodes[i, NFXO] = nodes[i, NFX]
+            nodes[i, NFZO] = nodes[i, NFZ]
         # tube constraint on the head: relative motion along the launch direction only
         if in_tube:
             rvx = nodes[0, NVX] - nodes[a_i, NVX]
@@ -535,6 +546,8 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 nodes[j, NVZ] = nodes[a_i, NVZ] + u * ez
                 nodes[j, NVXO] = nodes[j, NVX]
                 nodes[j, NVZO] = nodes[j, NVZ]
+                nodes[j, NFXO] = nodes[j, NFX]
+                nodes[j, NFZO] = nodes[j, NFZ]
                 nodes[a_i, NM] -= mj
                 energy[E_INJECTED_KE] += 0.5 * mj * (nodes[j, NVX] ** 2 + nodes[j, NVZ] ** 2) - 0.5 * mj * (
                     nodes[a_i, NVX] ** 2 + nodes[a_i, NVZ] ** 2)

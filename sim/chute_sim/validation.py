@@ -56,21 +56,42 @@ def halving(name: str = "ground_10kg_p20") -> dict:
     return convergence_check(load_scenario(builtin_scenario_path(name)), summary(name))
 
 
+#: Energy check sampling: every 1 ms, once the thrust has done 1 J of work (before that the residual is mJ of
+#: start-up staggering over a near-zero denominator).
+ENERGY_SAMPLE_S = 1.0e-3
+ENERGY_FLOOR_J = 1.0
+#: Seed-000 scenarios of the issue-3 checks (the four ground cases and the UAV in flight).
+SEED000_SCENARIOS = (*GROUND.values(), "uav_300m_35mps")
+
+
 @functools.lru_cache(maxsize=None)
-def energy_residual(name: str = "ground_10kg_p20") -> float:
-    """Largest |residual| / thrust work over 0.1 s samples up to 0.1 s after line stretch, damping and drag off."""
-    raw = load_scenario(builtin_scenario_path(name)).to_dict()
-    raw["numerics"].update(include_damping=False, include_drag=False, ground_contact=False)
+def energy_residual(name: str = "ground_10kg_p20", whole_run: bool = False,
+                    cfl_factor: float = 1.0) -> tuple[float, float]:
+    """Worst |residual| / thrust work and when (s), damping, drag and ground contact off (issue 3 energy check).
+
+    Samples every :data:`ENERGY_SAMPLE_S` once the thrust work passes :data:`ENERGY_FLOOR_J`, up to 0.1 s after
+    line stretch (the deployment and its snatch), or to ``numerics.t_end_s`` with ``whole_run``;
+    ``cfl_factor`` scales the time step.
+    """
+    sc = load_scenario(builtin_scenario_path(name))
+    raw = sc.to_dict()
+    raw["numerics"].update(include_damping=False, include_drag=False, ground_contact=False,
+                           cfl_safety=sc.numerics["cfl_safety"] * cfl_factor)
     sim = Simulation(scenario_from_dict(raw))
     sim.fire()
-    worst, t = 0.0, 0.1
-    while True:
+    t_end = sc.numerics["t_end_s"]
+    worst, t_worst, k = 0.0, 0.0, 1
+    while k * ENERGY_SAMPLE_S <= t_end + 1e-9:
+        t = k * ENERGY_SAMPLE_S
         sim.advance_to(t)
         e = sim.energy_terms()
-        worst = max(worst, abs(e["residual"]) / e["thrust_work"])
-        if sim.train.stretched and t > sim.summary()["t_line_stretch_s"] + 0.1:
-            return worst
-        t += 0.1
+        if e["thrust_work"] > ENERGY_FLOOR_J and abs(e["residual"]) / e["thrust_work"] > worst:
+            worst, t_worst = abs(e["residual"]) / e["thrust_work"], t
+        t_ls = sim.summary()["t_line_stretch_s"] if sim.train.stretched else None
+        if not whole_run and t_ls is not None and t > t_ls + 0.1:
+            break
+        k += 1
+    return worst, t_worst
 
 
 @functools.lru_cache(maxsize=None)
@@ -384,12 +405,23 @@ def validation_rows() -> list[Row]:
                     f"worst peak {worst} {100 * peak_ch[worst]:.2f} %, displacement "
                     f"{100 * ts['changes']['rocket_max_displacement_m']['relative_change']:.3f} %", "—",
                     "< 5 % / < 1 %", ts["converged"]))
-    er = energy_residual()
-    rows.append(Row("energy", "energy balance, damping and drag off (0.1 s samples to line stretch + 0.1 s)",
-                    "thrust work = ΔKE + ΔPE + strain + pay-out losses", f"worst residual {100 * er:.2f} %", "—",
-                    "1 %", er <= 0.01))
+    er = {n: energy_residual(n) for n in SEED000_SCENARIOS}
+    bad = max(er, key=lambda n: er[n][0])
+    rows.append(Row("energy", "energy balance, damping and drag off, all seed-000 scenarios (1 ms samples from 1 J "
+                    "of thrust work to line stretch + 0.1 s)",
+                    "thrust work = ΔKE + ΔPE + strain + pay-out losses",
+                    f"worst residual {100 * er[bad][0]:.2f} % ({bad}, t = {er[bad][1]:.3f} s)", "—", "1 %",
+                    er[bad][0] <= 0.01))
+    whole = {n: (energy_residual(n, True), energy_residual(n, True, 0.5)) for n in ("ground_10kg_p20", "uav_300m_35mps")}
+    rows.append(Row("energy_whole_run", "energy balance over the whole run (to t_end_s), damping and drag off: the "
+                    "undamped train rattling after the snatch", "thrust work = ΔKE + ΔPE + strain + pay-out losses",
+                    "; ".join(f"{n}: {100 * d[0]:.2f} % at the default step (t = {d[1]:.2f} s), {100 * h[0]:.2f} % "
+                              f"at half" for n, (d, h) in whole.items()), "—",
+                    "1 % at half the step (default step: information)", all(h[0] <= 0.01 for _, h in whole.values()),
+                    "symplectic Euler's error at every slack↔taut switch of an undamped tension-only chain; it "
+                    "falls faster than the step (the damped shipped runs do not rattle like this)"))
     nan_ok = all(not summary(v)["numerics"]["nan"] and summary(v)["numerics"]["compression_count"] == 0
-                 for v in list(GROUND.values()) + ["uav_300m_35mps"])
+                 for v in SEED000_SCENARIOS)
     rows.append(Row("no_nan", "no NaN, no compressive tension (all shipped scenarios)", "none", "none" if nan_ok else
                     "found", "—", "zero", nan_ok))
     it = stiffness_iteration()
@@ -426,7 +458,7 @@ def _run_table() -> str:
     rows = ["| scenario | line stretch / s | max displacement | pay-out peaks ext / canopy / line / sling (N) | "
             "deployment peaks ext / canopy / line / sling / vehicle (N) | rocket speed at line stretch | wall s |",
             "|---|---|---|---|---|---|---|"]
-    for name in list(GROUND.values()) + ["uav_300m_35mps"]:
+    for name in SEED000_SCENARIOS:
         t0 = time.perf_counter()
         sim = Simulation(load_scenario(builtin_scenario_path(name)))
         sim.fire()
