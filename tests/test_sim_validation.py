@@ -24,8 +24,9 @@ KEYS = [
     "ident:deployment:mass_extraction", "ident:deployment:mass_sling", "ident:deployment:mass_lines",
     "ident:deployment:temp_sling", "ident:deployment:temp_suspension_line_each", "ident:deployment:temp_extraction",
     "ident_halving", "scan_line_trend",
-    *(f"flight_halving_{k}" for k in ("extraction_line", "canopy", "suspension_line_each", "suspension_lines_total",
-                                      "sling", "vehicle_attachment")),
+    *(f"{run}_halving_{k}" for run in ("flight", "uav")
+      for k in ("extraction_line", "canopy", "suspension_line_each", "suspension_lines_total", "sling",
+                "vehicle_attachment")),
 ]
 KNOWN_DEVIATIONS = {
     "ground_disp": "momentum: full stretch reached at 46 m/s, snatch stretches the train ≈ 2 m beyond 31.36 m",
@@ -45,6 +46,12 @@ KNOWN_DEVIATIONS = {
                                       "4.3 kN in the pay-out (0.085 s) at half; far below the 19.86 kN belt",
     "flight_halving_canopy": "peak mid-canopy after the UAV takes the canopy up from behind, on a front the default "
                              "0.25 m elements do not resolve: 75 / 90 / 94 kN at ×1 / ×0.5 / ×0.25",
+    # uav_300m_35mps: deployment only, the canopy never inflates; the UAV overtakes its train and takes the slack
+    # sling up at the hard point at 0.99 s (README "Known limitations")
+    "uav_halving_extraction_line": "late, slack-train event: 3.4 / 4.3 / 4.7 kN at ×1 / ×0.5 / ×0.25",
+    "uav_halving_canopy": "slack-train snatch: 8.3 / 11.7 / 10.5 kN at ×1 / ×0.5 / ×0.25",
+    "uav_halving_sling": "slack sling taken up at the hard point: 11.6 / 9.8 / 9.4 kN at ×1 / ×0.5 / ×0.25",
+    "uav_halving_vehicle_attachment": "slack sling taken up at the hard point: 11.6 / 8.4 / 8.9 kN at ×1 / ×0.5 / ×0.25",
 }
 
 

@@ -255,7 +255,8 @@ def resistance_scan_table() -> str:
 #: The in-flight run whose loads `make demo`, the plant and the loads node report (seed 002 recovery).
 FLIGHT_SCENARIO = "uav_open_300m_p20"
 #: Element-length scales of the resolution study (1 = default, 0.5 = half the element length).
-STUDY_SCALES = {"ground_10kg_p20": (1.0, 0.7, 0.5, 0.35, 0.25), FLIGHT_SCENARIO: (1.0, 0.5, 0.25)}
+STUDY_SCALES = {"ground_10kg_p20": (1.0, 0.7, 0.5, 0.35, 0.25), "uav_300m_35mps": (1.0, 0.5, 0.25),
+                FLIGHT_SCENARIO: (1.0, 0.5, 0.25)}
 STUDY_MEMBERS = ("extraction_line", "canopy", "suspension_line_each", "sling")
 
 
@@ -269,15 +270,16 @@ def resolution_study(name: str, scales: tuple[float, ...] | None = None) -> list
     return convergence.resolution_study(sc, scales or STUDY_SCALES[name], run)
 
 
-def flight_halving_rows() -> list[Row]:
-    """Issue 3's halving criterion on the in-flight recovery run (the loads the ROS nodes report)."""
-    study = dict(resolution_study(FLIGHT_SCENARIO))
+def flight_halving_rows(name: str = FLIGHT_SCENARIO, key: str = "flight_halving", label: str = "fire → touchdown"
+                        ) -> list[Row]:
+    """Issue 3's halving criterion on an in-flight run (default: the recovery whose loads the ROS nodes report)."""
+    study = dict(resolution_study(name))
     rep = convergence.compare_summaries(study[1.0], study[0.5], convergence.peak_tension_limits(TENSION_KEYS))
     rows = []
     for k in TENSION_KEYS:
         c = rep["changes"][f"peak_tension_n.{k}"]
-        rows.append(Row(f"flight_halving_{k}", f"in flight ({FLIGHT_SCENARIO}, fire → touchdown): halving the "
-                        f"element length: peak tension {k}", "change < 5 %",
+        rows.append(Row(f"{key}_{k}", f"in flight ({name}, {label}): halving the element length: peak tension {k}",
+                        "change < 5 %",
                         f"{c['default']:.0f} N → {c['fine']:.0f} N: {100 * c['relative_change']:.1f} % (quarter "
                         f"length: {study[0.25]['peak_tension_n'][k]:.0f} N)", "—", "< 5 %",
                         f"peak_tension_n.{k}" not in rep["not_converged"],
@@ -435,7 +437,9 @@ def validation_rows() -> list[Row]:
                     f"{summary('ground_10kg_p20')['deployment_peak_tension_n']['suspension_line_each']:.0f} N/line "
                     "(one linear secant does not reproduce the hardening curve's snatch), so the shipped "
                     "scenarios use the force–strain curve directly"))
-    return rows + flight_halving_rows() + identified_rows()
+    return (rows + flight_halving_rows() + flight_halving_rows("uav_300m_35mps", "uav_halving", "deployment only, "
+                                                               "no canopy inflation")
+            + identified_rows())
 
 
 def markdown(rows: list[Row], extra: str = "") -> str:
