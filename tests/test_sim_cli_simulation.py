@@ -42,6 +42,25 @@ def test_cli_run_writes_summary_history_and_plots(tmp_path):
         assert (plots / name).stat().st_size > 5000
 
 
+def test_history_keeps_the_peaks_between_samples(tmp_path):
+    """The CSV samples every history_dt_s (2 ms); the hard-point spike of uav_300m_35mps lasts < 2 ms, so the
+    instantaneous columns miss it (7.5 kN vs 11.6 kN). The *_max_n columns hold the maximum since the previous
+    sample: their maximum is the summary's peak (to the CSV's 9 significant digits)."""
+    js, hist = tmp_path / "s.json", tmp_path / "h.csv"
+    assert main(["run", "uav_300m_35mps", "--summary-json", str(js), "--history", str(hist)]) == 0
+    s = json.loads(js.read_text())
+    with hist.open() as fh:
+        rows = list(csv.DictReader(fh))
+    for k in TENSION_KEYS:
+        col_max = max(float(r[f"tension_{k}_max_n"]) for r in rows)
+        assert col_max == pytest.approx(s["peak_tension_n"][k], rel=1e-8), k
+        assert max(float(r[f"tension_{k}_n"]) for r in rows) <= col_max * (1 + 1e-12), k
+    sampled = max(float(r["tension_vehicle_attachment_n"]) for r in rows)
+    assert sampled < 0.9 * s["peak_tension_n"]["vehicle_attachment"], "the spike is no longer between samples"
+    assert max(float(r["uav_load_factor_max_g"]) for r in rows) == pytest.approx(s["peak_vehicle_load_factor_g"],
+                                                                                 rel=1e-8)
+
+
 def test_cli_bad_scenario_exit_code_and_message(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: x\nvehicle: {kind: ground}\nrocket: {mass_kg: -3}\n")

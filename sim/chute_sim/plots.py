@@ -49,10 +49,12 @@ def write_plots(history: History, out_dir: str | Path, title: str = "") -> list[
 
     fig, axes = plt.subplots(len(TENSION_KEYS), 1, figsize=(7, 10), sharex=True)
     for ax, k in zip(axes, TENSION_KEYS):
-        ax.plot(t, history.array(f"tension_{k}_n"))
+        ax.plot(t, history.array(f"tension_{k}_max_n"), lw=1.0, label="max per sample interval")
+        ax.plot(t, history.array(f"tension_{k}_n"), lw=0.5, alpha=0.6, label="at the sample")
         ax.set_ylabel(f"{k}\ntension / N", fontsize=8)
         ax.grid(True)
     axes[0].set_title(f"{title} — member forces (cf. seed 000 Figs 18, 20)")
+    axes[0].legend(fontsize=7)
     axes[-1].set_xlabel("time since fire / s")
     save(fig, "member_forces.png")
     return paths

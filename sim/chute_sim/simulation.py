@@ -316,13 +316,19 @@ class Simulation:
         self.train.sc[tr.S_WIND] = loads.wind_x_mps
 
     # ---- reporting
-    def member_tensions(self) -> dict[str, float]:
-        """Current tension per member key (N): largest element of each member; vehicle attachment at the UAV."""
+    def member_tensions(self, element_tension_n: np.ndarray | None = None,
+                        attachment_n: float | None = None) -> dict[str, float]:
+        """Tension per member key (N): largest element of each member; vehicle attachment at the UAV.
+
+        Current values by default, or of the given element tensions and attachment force (e.g. interval maxima).
+        """
         t = self.train
+        v = element_tension_n
         sl = self.scenario.member("suspension_lines").n_lines
-        out = {"extraction_line": t.member_tension("extraction_line"), "canopy": t.member_tension("canopy"),
-               "suspension_lines_total": t.member_tension("suspension_lines"), "sling": t.member_tension("sling"),
-               "vehicle_attachment": float(t.sc[tr.S_FANCH])}
+        out = {"extraction_line": t.member_tension("extraction_line", v), "canopy": t.member_tension("canopy", v),
+               "suspension_lines_total": t.member_tension("suspension_lines", v),
+               "sling": t.member_tension("sling", v),
+               "vehicle_attachment": float(t.sc[tr.S_FANCH]) if attachment_n is None else attachment_n}
         out["suspension_line_each"] = out["suspension_lines_total"] / sl
         return {k: out[k] for k in TENSION_KEYS}
 
@@ -370,9 +376,15 @@ class Simulation:
                "mouth_tension_n": float(s[tr.S_TB])}
         for k, v in self.member_tensions().items():
             row[f"tension_{k}_n"] = v
+        # maxima since the previous sample: a spike shorter than history_dt_s is in the summary's peaks, so it
+        # must be in the CSV too (max of these columns = peak_tension_n)
+        el_max, anchor_max, lf_max = t.take_interval_maxima()
+        for k, v in self.member_tensions(el_max, anchor_max).items():
+            row[f"tension_{k}_max_n"] = v
         row.update({"uav_x_m": u.x_m, "uav_altitude_m": u.altitude_m, "uav_vx_mps": u.vx_mps,
                     "uav_vz_mps": u.vz_mps, "uav_flight_path_angle_rad": u.flight_path_angle_rad,
-                    "uav_load_factor_g": u.load_factor_g})
+                    "uav_load_factor_g": u.load_factor_g,
+                    "uav_load_factor_max_g": lf_max if not t.anchor_pinned else u.load_factor_g})
         row.update({f"energy_{k}_j": v for k, v in self.energy_terms().items()})
         self.history.append(row)
 

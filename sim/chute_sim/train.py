@@ -88,8 +88,11 @@ N_ELEM_COLS = 16  # ESEG/ESLOPE/EBVC: cached curve segment, its slope (N per lin
  S_FANCH, S_LOADF, S_LOADF_MAX, S_T_LOADF_MAX, S_FANCH_MAX, S_T_FANCH_MAX, S_THRUST, S_RHO_Z0, S_RHO_DZ,
  S_THRUST_DT, S_DRAG_ON, S_DAMP_ON, S_UPAY, S_NSTEPS, S_ANCH_FX, S_ANCH_FZ, S_NAN, S_COMPRESSION,
  S_TEXIT, S_LAUNCH_REL, S_FANCH_DEP, S_T_FANCH_DEP, S_BULKVISC, S_PACC, S_EPSB, S_FANCH_PRE, S_T_FANCH_PRE,
- S_THRUST_PX, S_THRUST_PZ) = range(52)
-N_SCALARS = 56  # scalar array length: 52 named slots, spares, S_WIND last
+ S_THRUST_PX, S_THRUST_PZ, S_FANCH_IMAX, S_LOADF_IMAX) = range(54)
+N_SCALARS = 56  # scalar array length: 54 named slots, a spare, S_WIND last
+# S_FANCH_IMAX / S_LOADF_IMAX and peaks[:, PK_INTERVAL]: maxima since the caller last reset them (the history
+# samples every history_dt_s; these keep a spike between two samples visible in the CSV)
+PK_INTERVAL = 6
 S_WIND = N_SCALARS - 1  # horizontal wind (m/s, +x) for drag and added mass; set by the canopy-aero plug-in
 # Energy slots (J)
 (E_THRUST, E_DRAG, E_DAMP, E_PAYOUT_WORK, E_PAYOUT_MODEL, E_INJECTED_KE, E_GROUND, E_EXT, E_TUBE,
@@ -348,6 +351,8 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
             if ten < 0.0:
                 sc[S_COMPRESSION] += 1.0
             elems[e, ET] = ten
+            if ten > peaks[e, PK_INTERVAL]:
+                peaks[e, PK_INTERVAL] = ten
             if ten > peaks[e, 0]:
                 peaks[e, 0] = ten
                 peaks[e, 1] = t
@@ -405,6 +410,8 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
         else:
             ften = fre_reg
         sc[S_FANCH] = ften
+        if ften > sc[S_FANCH_IMAX]:
+            sc[S_FANCH_IMAX] = ften
         if (not stretched) and ften > sc[S_FANCH_PRE]:
             sc[S_FANCH_PRE] = ften
             sc[S_T_FANCH_PRE] = t
@@ -414,6 +421,8 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
         if sc[S_PINNED] < 0.5:
             lf = np.sqrt(anx * anx + anz * anz) / (nodes[a_i, NM] * g)
             sc[S_LOADF] = lf
+            if lf > sc[S_LOADF_IMAX]:
+                sc[S_LOADF_IMAX] = lf
             if lf > sc[S_LOADF_MAX]:
                 sc[S_LOADF_MAX] = lf
                 sc[S_T_LOADF_MAX] = t
@@ -749,8 +758,8 @@ class Train:
         self.sc[S_TLS] = -1
         self.sc[S_PINNED] = 1.0 if anchor_pinned else 0.0
         # running max and its time; the same frozen at the rocket's highest point; the same before line stretch
-        self.peaks = np.zeros((ne, 6))
-        self.peaks[:, 1::2] = -1.0
+        self.peaks = np.zeros((ne, 7))  # ... and (column PK_INTERVAL) the maximum since the last history sample
+        self.peaks[:, 1:6:2] = -1.0
         self.energy = np.zeros(N_ENERGY)
         self.curve_s_arr = np.asarray(self.curve_s, dtype=float)
         self.curve_f_arr = np.asarray(self.curve_f, dtype=float)
@@ -850,6 +859,14 @@ class Train:
     def strains(self) -> np.ndarray:
         """Element strains (active elements; 0 for packed)."""
         return self.elems[:, EEPS].copy()
+
+    def take_interval_maxima(self) -> tuple[np.ndarray, float, float]:
+        """Element tensions (N), anchor force (N) and load factor (g) at their maxima since the last call; resets them."""
+        out = (self.peaks[:, PK_INTERVAL].copy(), float(self.sc[S_FANCH_IMAX]), float(self.sc[S_LOADF_IMAX]))
+        self.peaks[:, PK_INTERVAL] = 0.0
+        self.sc[S_FANCH_IMAX] = 0.0
+        self.sc[S_LOADF_IMAX] = 0.0
+        return out
 
     def member_tension(self, name: str, values: np.ndarray | None = None) -> float:
         """Largest element tension in member ``name`` (N, total over its lines)."""
