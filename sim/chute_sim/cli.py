@@ -31,7 +31,7 @@ def _load(path: str):
 def _cmd_run(args: argparse.Namespace) -> int:
     from chute_sim.scenario import ScenarioError
     from chute_sim.convergence import unconverged_messages
-    from chute_sim.simulation import convergence_check, rocket_temperature_note, run_scenario
+    from chute_sim.simulation import convergence_check, load_kernels, rocket_temperature_note, run_scenario
 
     try:
         sc = _load(args.scenario)
@@ -54,6 +54,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         from chute_sim.recovery import RecoveryCli
 
         mortar = RecoveryCli(sc, bool(args.plot))
+    kernel_load_s = load_kernels()  # numba's one-off cache load stays out of the real-time factor
     wall = time.perf_counter()
     try:
         summary, history = mortar.run() if mortar else run_scenario(sc)
@@ -61,6 +62,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         return _fail(str(exc))
     wall = time.perf_counter() - wall
     summary["wall_time_s"] = wall
+    summary["kernel_load_s"] = kernel_load_s
     summary["real_time_factor"] = summary["t_end_s"] / wall if wall > 0 else None
     note = rocket_temperature_note(summary)
     if note:

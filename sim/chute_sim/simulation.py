@@ -521,6 +521,22 @@ class Simulation:
         }
 
 
+def load_kernels() -> float:
+    """Load (or JIT-compile) the chain's numba kernels by stepping a shipped scenario a few steps; returns the
+    wall time it took (s). Callers that report a real-time factor call it first, so the factor is the
+    simulation's speed, not numba's one-off cache load (≈ 0.35 s here)."""
+    import time
+
+    from chute_sim.scenario import builtin_scenario_path, load_scenario
+
+    t0 = time.perf_counter()
+    sim = Simulation(load_scenario(builtin_scenario_path("ground_10kg_p20")), record_history=True)
+    sim.fire()
+    sim.advance_to(3 * sim.scenario.numerics["history_dt_s"])
+    sim.energy_terms()
+    return time.perf_counter() - t0
+
+
 def rocket_temperature_note(summary: dict[str, Any]) -> str | None:
     """The warning a run outside seed 000's tested temperatures carries (``None`` inside −40…+45 °C)."""
     r = summary.get("rocket") or {}
