@@ -31,7 +31,8 @@ def _load(path: str):
 def _cmd_run(args: argparse.Namespace) -> int:
     from chute_sim.scenario import ScenarioError
     from chute_sim.convergence import unconverged_messages
-    from chute_sim.simulation import convergence_check, load_kernels, rocket_temperature_note, run_scenario
+    from chute_sim.simulation import (convergence_check, load_kernels, rocket_temperature_note, run_scenario,
+                                      step_limit_note)
 
     try:
         sc = _load(args.scenario)
@@ -64,9 +65,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     summary["wall_time_s"] = wall
     summary["kernel_load_s"] = kernel_load_s
     summary["real_time_factor"] = summary["t_end_s"] / wall if wall > 0 else None
-    note = rocket_temperature_note(summary)
-    if note:
-        print(f"chute-sim: note: {sc.name}: {note}", file=sys.stderr)
+    for note in (rocket_temperature_note(summary), step_limit_note(summary)):
+        if note:
+            print(f"chute-sim: note: {sc.name}: {note}", file=sys.stderr)
     if args.check_convergence:
         summary["convergence"] = mortar.convergence(summary) if mortar else convergence_check(sc, summary)
         for line in unconverged_messages(summary["convergence"]):

@@ -537,6 +537,27 @@ def load_kernels() -> float:
     return time.perf_counter() - t0
 
 
+def step_limit_note(summary: dict[str, Any], ratio: float = 0.5) -> str | None:
+    """A warning when the stability bound that sets the step is below ``ratio`` × the next member's: the whole
+    chain then steps at that pace (one global step, :mod:`chute_sim.train`); ``None`` otherwise. A bound set
+    at the node two members share is listed under both."""
+    num = summary.get("numerics") or {}
+    crit = num.get("critical_dt_by_member_s") or {}
+    finite = sorted((dt, m) for m, dt in crit.items() if dt is not None and math.isfinite(dt))
+    if len(finite) < 2:
+        return None
+    dt0 = finite[0][0]
+    at_min = [m for dt, m in finite if dt <= dt0 * (1 + 1e-9)]
+    rest = [(dt, m) for dt, m in finite if dt > dt0 * (1 + 1e-9)]
+    if not rest or dt0 >= ratio * rest[0][0]:
+        return None
+    dt1, m1 = rest[0]
+    who = " / ".join(f"train.{m}" for m in at_min)
+    return (f"{who} set the time step: stability bound {1e6 * dt0:.1f} µs, {dt1 / dt0:.1f}× below train.{m1}'s; "
+            f"the whole train steps at {1e6 * num.get('dt_s', dt0):.1f} µs (one step, no subcycling): a longer or "
+            "softer short member, or a longer element_length_m, lifts it")
+
+
 def rocket_temperature_note(summary: dict[str, Any]) -> str | None:
     """The warning a run outside seed 000's tested temperatures carries (``None`` inside −40…+45 °C)."""
     r = summary.get("rocket") or {}

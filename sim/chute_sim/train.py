@@ -36,7 +36,11 @@ Integrator: symplectic Euler (explicit, deterministic), one fixed step for the r
 node i's row of ``M^-1/2 K M^-1/2`` (the element-by-element CFL bound — for an element
 inside a uniform line it reduces to ``l0 / sqrt(EA/m′)``) and ``ζ_i`` the same bound for
 damping. Each member has its own element length, so a short stiff belt gets one or a
-few long elements instead of forcing a tiny step on the whole train.
+few long elements instead of forcing a tiny step on the whole train. It is still ONE step for
+the whole chain (no subcycling): a member shorter than the element its own bound needs (a
+1 cm link of belt) sets it for everything; ``critical_dt_by_member_s`` in the run's numerics
+shows which member limits it, and ``chute-sim run`` says so when one member holds the step
+well below the others (:func:`chute_sim.simulation.step_limit_note`).
 
 Extension points (keep the chain ONE model):
 
