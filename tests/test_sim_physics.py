@@ -105,8 +105,78 @@ def test_momentum_is_conserved():
     expected = sim.device.curve.impulse() * np.array([sim.train.sc[tr.S_LX], sim.train.sc[tr.S_LZ]])
     expected[1] -= g * m_tot * sim.time_since_fire_s
     got = momentum() - p0
-    assert np.allclose(got, expected, rtol=0, atol=0.01 * sim.device.curve.impulse()), (
-        f"momentum change {got} N s vs thrust+gravity impulse {expected} N s (tol 1 % of the impulse)")
+    # 0.1 % of the 646 N·s impulse: at line stretch the last paid-out material's momentum (≈ 1.1 N·s) once
+    # vanished instead of going to the anchor, which this tolerance catches
+    assert np.allclose(got, expected, rtol=0, atol=0.001 * sim.device.curve.impulse()), (
+        f"momentum change {got} N s vs thrust+gravity impulse {expected} N s (tol 0.1 % of the impulse)")
+
+
+class _WindOnly:
+    """Canopy-aero plug-in that only sets a horizontal wind (no canopy loads)."""
+
+    def __init__(self, wind_mps: float) -> None:
+        self.wind_mps = wind_mps
+
+    def node_loads(self, train, t_s):
+        z = np.zeros(train.n_nodes)
+        return tr.NodeLoads(z, z.copy(), z.copy(), z.copy(), wind_x_mps=self.wind_mps)
+
+    def state(self, train, t_s):
+        return tr.NoCanopyAero().state(train, t_s)
+
+
+@pytest.mark.parametrize("wind_mps", [-7.0, 7.0])
+def test_energy_balance_with_drag_in_wind(wind_mps):
+    """Drag on, in wind: the work done on the air is −F·v in the ground frame (it was booked as q|v_rel|², off by
+    18–31 % of the thrust work at ±7 m/s)."""
+    raw = _raw("uav_300m_35mps")
+    raw["numerics"].update(include_damping=False)
+    sim = Simulation(scenario_from_dict(raw), canopy_aero=_WindOnly(wind_mps))
+    sim.fire()
+    # scale: the energy that has flowed (thrust work + work on the air); the UAV's drag dwarfs the thrust work
+    # in the first milliseconds, so thrust work alone is no yardstick here
+    for k in range(1, 1501):
+        sim.advance_to(k * 1e-3)
+        e = sim.energy_terms()
+        scale = e["thrust_work"] + abs(e["drag_loss"])
+        assert abs(e["residual"]) <= 0.01 * scale, (
+            f"wind {wind_mps:+} m/s, t = {k} ms: residual {e['residual']:.1f} J of {scale:.0f} J flowed")
+    assert abs(e["drag_loss"]) > 0.5 * e["thrust_work"]  # the drag booking is what this test is about
+
+
+def test_thrust_follows_the_air_relative_velocity():
+    """thrust_direction: relative_wind means the air's, not the ground's, velocity (they differ by ≈ 3° at 7 m/s)."""
+    sim = Simulation(load_scenario(builtin_scenario_path("uav_300m_35mps")), canopy_aero=_WindOnly(-7.0))
+    sim.fire()
+    checked = 0
+    for t_s in (0.05, 0.1, 0.2, 0.4):
+        sim.advance_to(t_s)
+        vx, vz = sim.train.nodes[0, tr.NVXO], sim.train.nodes[0, tr.NVZO]  # velocity the step's thrust saw
+        angle = float(sim.train.sc[tr.S_THRUST_ANGLE])
+        assert angle == pytest.approx(np.arctan2(vz, vx + 7.0), abs=2e-3), (t_s, angle)
+        assert abs(angle - np.arctan2(vz, vx)) > 0.02, "air and ground directions too close to tell apart"
+        checked += 1
+    assert checked == 4
+
+
+def test_energy_balance_with_propellant_burn():
+    """0.3 kg of propellant burnt: the exhaust takes the head's kinetic and potential energy (336 J by 0.73 s,
+    1.2 % of the thrust work) — booked as exhaust_loss."""
+    raw = _raw("ground_10kg_p20")
+    raw["rocket"]["propellant_mass_kg"] = 0.3
+    raw["numerics"].update(include_damping=False, include_drag=False, ground_contact=False)
+    sim = Simulation(scenario_from_dict(raw))
+    worst, t_s = validation.worst_energy_residual(sim, 1.0)
+    assert worst <= 0.01, f"residual {worst:.2%} of the thrust work at t = {t_s:.3f} s"
+    assert sim.energy_terms()["exhaust_loss"] > 300.0
+
+
+def test_attachment_margin_counts_every_sling_line():
+    raw = _raw("uav_300m_35mps")
+    raw["train"]["sling"]["n_lines"] = 2
+    s, _ = run_scenario(scenario_from_dict(raw))
+    for k in ("sling", "vehicle_attachment"):  # both carry the whole sling: rated 2 × 19 860 N (seed 000 §2.2)
+        assert s["margin_of_safety"][k] == pytest.approx(2 * 19860.0 / s["peak_tension_n"][k] - 1, rel=1e-12), k
 
 
 @pytest.fixture(scope="module")

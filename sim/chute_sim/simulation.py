@@ -161,7 +161,7 @@ class Simulation:
         self.dt_s, self.numerics_info = t.stable_time_step(num["cfl_safety"], self.device.burnout_mass_kg, bulk)
         f_tab, m_tab = self.device.tables(1.0e-4)
         self._thrust_tab, self._mass_tab = np.ascontiguousarray(f_tab), np.ascontiguousarray(m_tab)
-        self.burn_time_s = len(f_tab) * 1.0e-4
+        self.burn_time_s = (len(f_tab) - 1) * 1.0e-4  # the table holds both ends: 0 … burn time
         # atmosphere table over the reachable heights
         z0 = veh["altitude_m"]
         zlo = max(env["ground_altitude_m"] - 200.0, -4900.0)
@@ -247,6 +247,7 @@ class Simulation:
         self._z_ref = np.full(self.train.n_nodes, self._uav[1])
         self._z_ref[0] = self.train.nodes[0, tr.NZ]
         self._ke0, _ = self.train.kinetic_potential_j(self.g, self._z_ref)
+        self._head_mass0_kg = float(self.train.nodes[0, tr.NM])
         if self.record_history:
             self._record()
 
@@ -346,8 +347,9 @@ class Simulation:
         else:
             x, z, vx, vz = self.train.node_xz_v(self.train.anchor_index)
             lf = float(self.train.sc[tr.S_LOADF])
+        wind = float(self.train.sc[tr.S_WIND])  # airspeed is relative to the air (0 without a canopy plug-in)
         return UavState(x, z, vx, vz, flight_path_angle_rad(vx, vz) if math.hypot(vx, vz) > 1e-9 else 0.0, lf,
-                        math.hypot(vx, vz))
+                        math.hypot(vx - wind, vz))
 
     def snapshot(self) -> Snapshot:
         """The full plant state now (plain dataclasses, arrays copied)."""
@@ -372,6 +374,7 @@ class Simulation:
         row = {"t_s": float(s[tr.S_T]), "rocket_x_m": x0, "rocket_z_m": z0, "rocket_vx_mps": vx0,
                "rocket_vz_mps": vz0, "rocket_speed_mps": math.hypot(vx0, vz0),
                "rocket_displacement_m": float(s[tr.S_DISP]), "thrust_n": float(s[tr.S_THRUST]),
+               "thrust_angle_rad": float(s[tr.S_THRUST_ANGLE]),
                "deployed_length_m": t.deployed_length_m, "payout_speed_mps": float(s[tr.S_UPAY]),
                "mouth_tension_n": float(s[tr.S_TB])}
         for k, v in self.member_tensions().items():
@@ -397,7 +400,10 @@ class Simulation:
         # pay-out loss: ½ m′u³ + F_re u (REFERENCE §2 eq. 6) less the strain energy the mouth tension leaves
         # in the material it pulls out (the released element starts at the strain of T_B)
         payout_loss = e[tr.E_PAYOUT_MODEL] - e[tr.E_RELEASE_SE]
-        lost = e[tr.E_DRAG] + e[tr.E_DAMP] + payout_loss + e[tr.E_GROUND] + e[tr.E_TUBE]
+        # burnt propellant leaves with the head's kinetic energy and its height above the head's reference
+        shed_kg = getattr(self, "_head_mass0_kg", float(t.nodes[0, tr.NM])) - float(t.nodes[0, tr.NM])
+        exhaust = e[tr.E_EXHAUST_KE] + self.g * (e[tr.E_EXHAUST_MZ] - shed_kg * self._z_ref[0])
+        lost = e[tr.E_DRAG] + e[tr.E_DAMP] + payout_loss + e[tr.E_GROUND] + e[tr.E_TUBE] + exhaust
         ke0 = getattr(self, "_ke0", 0.0)
         ke -= ke0
         if self.fired and not t.stretched and t.sc[tr.S_INTUBE] < 0.5:
@@ -415,7 +421,7 @@ class Simulation:
         return {"thrust_work": float(e[tr.E_THRUST]), "external_work": float(e[tr.E_EXT]), "kinetic": ke,
                 "potential": pe, "strain": se, "drag_loss": float(e[tr.E_DRAG]), "damping_loss": float(e[tr.E_DAMP]),
                 "payout_loss": float(payout_loss), "payout_work": float(e[tr.E_PAYOUT_WORK]),
-                "ground_loss": float(e[tr.E_GROUND]),
+                "ground_loss": float(e[tr.E_GROUND]), "exhaust_loss": float(exhaust),
                 "tube_loss": float(e[tr.E_TUBE]),
                 "residual": float(e[tr.E_THRUST] + e[tr.E_EXT] - (ke + pe + se + lost))}
 
@@ -491,7 +497,8 @@ class Simulation:
             elif k == "suspension_lines_total":
                 cap = None if sl_spec.rated_strength_n is None else sl_spec.rated_strength_n * n_sl
             elif k == "vehicle_attachment":
-                cap = rated["sling"].rated_strength_n
+                sling = rated["sling"]  # the attachment carries the whole sling: all its lines
+                cap = None if sling.rated_strength_n is None else sling.rated_strength_n * sling.n_lines
             else:
                 spec = rated[k]
                 cap = None if spec.rated_strength_n is None else spec.rated_strength_n * spec.n_lines

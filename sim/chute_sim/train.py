@@ -82,7 +82,8 @@ NVXO, NVZO = 12, 13
 # external force (thrust on the head + NFX/NFZ) at the previous kick: work is booked between time levels
 # as ½ (F_prev + F) · v_drift dt, the convention under which ½ m v̄² at the force level balances it (2nd order)
 NFXO, NFZO = 14, 15
-N_NODE_COLS = 16  # node array width (columns above)
+NDXO, NDZO = 16, 17  # drag force (node + its share of element drag) at the previous kick, same convention
+N_NODE_COLS = 18  # node array width (columns above)
 # Element array columns
 EL0, EEA, ECD, EMPAY, EFRE, ENL, ECS, ECL, ET, EEPS, EDRAG, EMLIN, ESEG, ESLOPE, EBVC, EFRIC = range(16)
 N_ELEM_COLS = 16  # ESEG/ESLOPE/EBVC: cached curve segment, its slope (N per line) and bulk-viscosity coefficient
@@ -92,16 +93,19 @@ N_ELEM_COLS = 16  # ESEG/ESLOPE/EBVC: cached curve segment, its slope (N per lin
  S_FANCH, S_LOADF, S_LOADF_MAX, S_T_LOADF_MAX, S_FANCH_MAX, S_T_FANCH_MAX, S_THRUST, S_RHO_Z0, S_RHO_DZ,
  S_THRUST_DT, S_DRAG_ON, S_DAMP_ON, S_UPAY, S_NSTEPS, S_ANCH_FX, S_ANCH_FZ, S_NAN, S_COMPRESSION,
  S_TEXIT, S_LAUNCH_REL, S_FANCH_DEP, S_T_FANCH_DEP, S_BULKVISC, S_PACC, S_EPSB, S_FANCH_PRE, S_T_FANCH_PRE,
- S_THRUST_PX, S_THRUST_PZ, S_FANCH_IMAX, S_LOADF_IMAX) = range(54)
-N_SCALARS = 56  # scalar array length: 54 named slots, a spare, S_WIND last
+ S_THRUST_PX, S_THRUST_PZ, S_FANCH_IMAX, S_LOADF_IMAX, S_THRUST_ANGLE) = range(55)
+N_SCALARS = 56  # scalar array length: 55 named slots, S_WIND last
 # S_FANCH_IMAX / S_LOADF_IMAX and peaks[:, PK_INTERVAL]: maxima since the caller last reset them (the history
 # samples every history_dt_s; these keep a spike between two samples visible in the CSV)
 PK_INTERVAL = 6
 S_WIND = N_SCALARS - 1  # horizontal wind (m/s, +x) for drag and added mass; set by the canopy-aero plug-in
 # Energy slots (J)
+# E_DRAG: work done on the air, in the ground frame (−F_drag·v; with wind it can be negative).
+# E_EXHAUST_KE / E_EXHAUST_MZ: Σ ½ dm v² and Σ dm z of the propellant mass the head sheds (it leaves at the
+# head's velocity and height, taking that kinetic and potential energy with it).
 (E_THRUST, E_DRAG, E_DAMP, E_PAYOUT_WORK, E_PAYOUT_MODEL, E_INJECTED_KE, E_GROUND, E_EXT, E_TUBE,
- E_RELEASE_SE) = range(10)
-N_ENERGY = 12  # energy array length: 10 named slots and 2 spares
+ E_RELEASE_SE, E_EXHAUST_KE, E_EXHAUST_MZ) = range(12)
+N_ENERGY = 12  # energy array length: the 12 named slots
 
 
 @njit(cache=True)
@@ -214,6 +218,8 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
     g = sc[S_G]
     fx = np.zeros(n)
     fz = np.zeros(n)
+    fdx = np.zeros(n)  # drag part of fx/fz (its work on the air is booked like the external forces')
+    fdz = np.zeros(n)
     # elements whose running peak is newer than its frozen deployment-phase copy (copied when the
     # rocket reaches a new highest point; keeps that copy O(changed elements) per step)
     dirty = np.zeros(ne, dtype=np.bool_)
@@ -236,6 +242,10 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
         vza = nodes[a_i, NVZ]
         # ---- head (device) mass and thrust
         mh = _interp_uniform(0.0, sc[S_THRUST_DT], head_mass, t) + sc[S_HEAD_BASE_M]
+        dm = nodes[0, NM] - mh
+        if dm > 0.0:  # burnt propellant leaves at the head's velocity (no force: thrust is the exhaust's)
+            energy[E_EXHAUST_KE] += 0.5 * dm * (nodes[0, NVX] ** 2 + nodes[0, NVZ] ** 2)
+            energy[E_EXHAUST_MZ] += dm * nodes[0, NZ]
         nodes[0, NM] = mh
         thrust = _interp_uniform(0.0, sc[S_THRUST_DT], thrust_f, t) if t <= sc[S_THRUST_DT] * (
             thrust_f.shape[0] - 1) else 0.0
@@ -255,7 +265,7 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
             else:
                 tdx, tdz = lx, lz
         else:
-            vx0 = nodes[0, NVX]
+            vx0 = nodes[0, NVX] - sc[S_WIND]  # along the air-relative velocity
             vz0 = nodes[0, NVZ]
             sp0 = np.sqrt(vx0 * vx0 + vz0 * vz0)
             if sp0 > 0.5:
@@ -266,6 +276,8 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
             i = ii if ii < nfree else a_i
             fx[i] = 0.0
             fz[i] = 0.0
+            fdx[i] = 0.0
+            fdz[i] = 0.0
         # ---- mouth segment (pay-out): last free node k, element k
         tb = 0.0
         fre_reg = 0.0
@@ -382,11 +394,10 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 qa = 0.5 * rho_e * elems[e, EFRIC] * abs(va)  # axial skin friction (C_f × wetted perimeter)
                 fex = qn * vnx + qa * va * ux
                 fez = qn * vnz + qa * va * uz
-                fx[i] -= 0.5 * fex
-                fz[i] -= 0.5 * fez
-                fx[j] -= 0.5 * fex
-                fz[j] -= 0.5 * fez
-                energy[E_DRAG] += (qn * vn * vn + qa * va * va) * dt
+                fdx[i] -= 0.5 * fex
+                fdz[i] -= 0.5 * fez
+                fdx[j] -= 0.5 * fex
+                fdz[j] -= 0.5 * fez
         # ---- external forces on free nodes and the anchor
         rho = 0.0
         for ii in range(nfree + 1):
@@ -401,11 +412,13 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 vz = nodes[i, NVZ]
                 sp = np.sqrt(vx * vx + vz * vz)
                 q = 0.5 * rho * nodes[i, NCDA] * sp
-                fx[i] -= q * vx
-                fz[i] -= q * vz
-                energy[E_DRAG] += q * sp * sp * dt
+                fdx[i] -= q * vx
+                fdz[i] -= q * vz
+            fx[i] += fdx[i]
+            fz[i] += fdz[i]
         fx[0] += thrust * tdx
         fz[0] += thrust * tdz
+        sc[S_THRUST_ANGLE] = np.arctan2(tdz, tdx)  # direction of the thrust this step (rad above +x)
         # anchor load: train force (+ drag) per weight
         anx = fx[a_i]
         anz = fz[a_i] + nodes[a_i, NM] * g
@@ -460,6 +473,10 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                                         + (nodes[i, NFZO] + nodes[i, NFZ]) * vz_old) * dt
             nodes[i, NFXO] = nodes[i, NFX]
             nodes[i, NFZO] = nodes[i, NFZ]
+            # work done on the air (ground frame, −F·v: with wind it can be negative)
+            energy[E_DRAG] -= 0.5 * ((nodes[i, NDXO] + fdx[i]) * vx_old + (nodes[i, NDZO] + fdz[i]) * vz_old) * dt
+            nodes[i, NDXO] = fdx[i]
+            nodes[i, NDZO] = fdz[i]
         # tube constraint on the head: relative motion along the launch direction only
         if in_tube:
             rvx = nodes[0, NVX] - nodes[a_i, NVX]
@@ -514,7 +531,8 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 if i == 0 and sc[S_INTUBE] > 0.5:
                     continue
                 if nodes[i, NZ] < sc[S_GROUND_Z]:
-                    energy[E_GROUND] += 0.5 * nodes[i, NM] * (nodes[i, NVX] ** 2 + nodes[i, NVZ] ** 2) + \
+                    # kinetic energy destroyed, less the potential energy gained by lifting it to the ground
+                    energy[E_GROUND] += 0.5 * nodes[i, NM] * (nodes[i, NVX] ** 2 + nodes[i, NVZ] ** 2) - \
                         nodes[i, NM] * g * (sc[S_GROUND_Z] - nodes[i, NZ])
                     nodes[i, NZ] = sc[S_GROUND_Z]
                     nodes[i, NVX] = 0.0
@@ -541,6 +559,21 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 # the released element is already stretched to ε_B by the mouth tension
                 energy[E_RELEASE_SE] += _element_strain_energy(elems, cs, cf, k, sc[S_EPSB])
                 if k + 1 == a_i:
+                    # the last material is out: the momentum its pay-out handed it (S_PACC along ê, its mass
+                    # still booked in the anchor) goes to the anchor; what the merge costs is a pay-out loss
+                    p_seg = sc[S_PACC]
+                    m_seg = elems[k, EMPAY] / (1.0 + sc[S_EPSB]) * sc[S_LAM]
+                    if p_seg != 0.0 and m_seg > 0.0:
+                        va_e = nodes[a_i, NVX] * ex + nodes[a_i, NVZ] * ez
+                        ke_seg = p_seg * va_e + 0.5 * p_seg * p_seg / m_seg
+                        dke = 0.0
+                        if sc[S_PINNED] < 0.5:
+                            ma = nodes[a_i, NM]
+                            for col, d in ((NVX, ex), (NVZ, ez), (NVXO, ex), (NVZO, ez)):
+                                nodes[a_i, col] += p_seg * d / ma
+                            dke = p_seg * va_e + 0.5 * p_seg * p_seg / ma
+                        energy[E_PAYOUT_MODEL] += ke_seg - dke
+                    sc[S_PACC] = 0.0
                     sc[S_STRETCHED] = 1.0
                     sc[S_TLS] = t + dt
                     nodes[a_i, NREL] = t + dt
@@ -561,6 +594,8 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 nodes[j, NVZO] = nodes[j, NVZ]
                 nodes[j, NFXO] = nodes[j, NFX]
                 nodes[j, NFZO] = nodes[j, NFZ]
+                nodes[j, NDXO] = 0.0  # no drag while packed
+                nodes[j, NDZO] = 0.0
                 nodes[a_i, NM] -= mj
                 energy[E_INJECTED_KE] += 0.5 * mj * (nodes[j, NVX] ** 2 + nodes[j, NVZ] ** 2) - 0.5 * mj * (
                     nodes[a_i, NVX] ** 2 + nodes[a_i, NVZ] ** 2)

@@ -77,11 +77,14 @@ def energy_residual(name: str = "ground_10kg_p20", whole_run: bool = False,
     raw = sc.to_dict()
     raw["numerics"].update(include_damping=False, include_drag=False, ground_contact=False,
                            cfl_safety=sc.numerics["cfl_safety"] * cfl_factor)
-    sim = Simulation(scenario_from_dict(raw))
+    return worst_energy_residual(Simulation(scenario_from_dict(raw)), sc.numerics["t_end_s"], whole_run)
+
+
+def worst_energy_residual(sim: Simulation, t_end_s: float, whole_run: bool = False) -> tuple[float, float]:
+    """Fire ``sim`` and return the worst |residual| / thrust work and when (s), sampled as :func:`energy_residual`."""
     sim.fire()
-    t_end = sc.numerics["t_end_s"]
     worst, t_worst, k = 0.0, 0.0, 1
-    while k * ENERGY_SAMPLE_S <= t_end + 1e-9:
+    while k * ENERGY_SAMPLE_S <= t_end_s + 1e-9:
         t = k * ENERGY_SAMPLE_S
         sim.advance_to(t)
         e = sim.energy_terms()
