@@ -326,9 +326,9 @@ class Simulation:
         t = self.train
         v = element_tension_n
         sl = self.scenario.member("suspension_lines").n_lines
-        out = {"extraction_line": t.member_tension("extraction_line", v), "canopy": t.member_tension("canopy", v),
-               "suspension_lines_total": t.member_tension("suspension_lines", v),
-               "sling": t.member_tension("sling", v),
+        m = t.member_tensions(v)
+        out = {"extraction_line": m["extraction_line"], "canopy": m["canopy"],
+               "suspension_lines_total": m["suspension_lines"], "sling": m["sling"],
                "vehicle_attachment": float(t.sc[tr.S_FANCH]) if attachment_n is None else attachment_n}
         out["suspension_line_each"] = out["suspension_lines_total"] / sl
         return {k: out[k] for k in TENSION_KEYS}

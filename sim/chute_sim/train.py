@@ -230,9 +230,16 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
             dirty[e] = True
             dlist[nd] = e
             nd += 1
+    # run-constant switches as locals: the compiler cannot keep them in registers through the writes to sc
+    damp_on = sc[S_DAMP_ON] > 0.5
+    drag_on = sc[S_DRAG_ON] > 0.5
+    bulk = sc[S_BULKVISC]
+    wind = sc[S_WIND]
     steps = 0
     while sc[S_T] < t_stop - 1e-12 and steps < max_steps:
         t = sc[S_T]
+        e_damp = 0.0  # this step's damping and drag work, added to energy[] once per step
+        e_drag = 0.0
         nfree = int(sc[S_NFREE])
         stretched = sc[S_STRETCHED] > 0.5
         in_tube = sc[S_INTUBE] > 0.5
@@ -265,7 +272,7 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
             else:
                 tdx, tdz = lx, lz
         else:
-            vx0 = nodes[0, NVX] - sc[S_WIND]  # along the air-relative velocity
+            vx0 = nodes[0, NVX] - wind  # along the air-relative velocity
             vz0 = nodes[0, NVZ]
             sp0 = np.sqrt(vx0 * vx0 + vz0 * vz0)
             if sp0 > 0.5:
@@ -352,14 +359,14 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 else:
                     ten = elems[e, EEA] * eps
                     bvc = elems[e, EBVC]
-                if sc[S_DAMP_ON] > 0.5:
+                if damp_on:
                     rate = ((nodes[j, NVX] - nodes[i, NVX]) * ux + (nodes[j, NVZ] - nodes[i, NVZ]) * uz) / l0
                     # material strain-rate damping + linear bulk viscosity b1·sqrt(EA_t m')·dl/dt
-                    td = (elems[e, ECD] + sc[S_BULKVISC] * bvc) * rate
+                    td = (elems[e, ECD] + bulk * bvc) * rate
                     if ten + td < 0.0:
                         td = -ten
                     ten += td
-                    energy[E_DAMP] += td * rate * l0 * dt
+                    e_damp += td * rate * l0 * dt
                 fx[i] += ten * ux
                 fz[i] += ten * uz
                 fx[j] -= ten * ux
@@ -380,10 +387,10 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 peaks[e, 4] = ten
                 peaks[e, 5] = t
             # cross-flow drag of the deployed member (independence principle: normal velocity only)
-            if sc[S_DRAG_ON] > 0.5 and (elems[e, EDRAG] > 0.0 or elems[e, EFRIC] > 0.0) and ln > 1e-9:
+            if drag_on and (elems[e, EDRAG] > 0.0 or elems[e, EFRIC] > 0.0) and ln > 1e-9:
                 ux = dx / ln
                 uz = dz / ln
-                vmx = 0.5 * (nodes[i, NVX] + nodes[j, NVX]) - sc[S_WIND]
+                vmx = 0.5 * (nodes[i, NVX] + nodes[j, NVX]) - wind
                 vmz = 0.5 * (nodes[i, NVZ] + nodes[j, NVZ])
                 va = vmx * ux + vmz * uz
                 vnx = vmx - va * ux
@@ -406,9 +413,9 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
             fz[i] -= m * g
             fx[i] += nodes[i, NFX]
             fz[i] += nodes[i, NFZ]
-            if sc[S_DRAG_ON] > 0.5 and nodes[i, NCDA] > 0.0:
+            if drag_on and nodes[i, NCDA] > 0.0:
                 rho = _interp_uniform(sc[S_RHO_Z0], sc[S_RHO_DZ], rho_v, nodes[i, NZ])
-                vx = nodes[i, NVX] - sc[S_WIND]
+                vx = nodes[i, NVX] - wind
                 vz = nodes[i, NVZ]
                 sp = np.sqrt(vx * vx + vz * vz)
                 q = 0.5 * rho * nodes[i, NCDA] * sp
@@ -471,12 +478,13 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
             if nodes[i, NFX] != 0.0 or nodes[i, NFZ] != 0.0 or nodes[i, NFXO] != 0.0 or nodes[i, NFZO] != 0.0:
                 energy[E_EXT] += 0.5 * ((nodes[i, NFXO] + nodes[i, NFX]) * vx_old
                                         + (nodes[i, NFZO] + nodes[i, NFZ]) * vz_old) * dt
-            nodes[i, NFXO] = nodes[i, NFX]
-            nodes[i, NFZO] = nodes[i, NFZ]
+                nodes[i, NFXO] = nodes[i, NFX]
+                nodes[i, NFZO] = nodes[i, NFZ]
             # work done on the air (ground frame, −F·v: with wind it can be negative)
-            energy[E_DRAG] -= 0.5 * ((nodes[i, NDXO] + fdx[i]) * vx_old + (nodes[i, NDZO] + fdz[i]) * vz_old) * dt
-            nodes[i, NDXO] = fdx[i]
-            nodes[i, NDZO] = fdz[i]
+            if drag_on:
+                e_drag -= 0.5 * ((nodes[i, NDXO] + fdx[i]) * vx_old + (nodes[i, NDZO] + fdz[i]) * vz_old) * dt
+                nodes[i, NDXO] = fdx[i]
+                nodes[i, NDZO] = fdz[i]
         # tube constraint on the head: relative motion along the launch direction only
         if in_tube:
             rvx = nodes[0, NVX] - nodes[a_i, NVX]
@@ -494,8 +502,7 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 continue
             nodes[i, NX] += nodes[i, NVX] * dt
             nodes[i, NZ] += nodes[i, NVZ] * dt
-            if not (np.isfinite(nodes[i, NX]) and np.isfinite(nodes[i, NZ]) and np.isfinite(nodes[i, NVX])
-                    and np.isfinite(nodes[i, NVZ])):
+            if not np.isfinite(nodes[i, NX] + nodes[i, NZ] + nodes[i, NVX] + nodes[i, NVZ]):  # NaN/inf propagate
                 sc[S_NAN] = 1.0
         if in_tube:
             rx = nodes[0, NX] - nodes[a_i, NX]
@@ -605,6 +612,8 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 sc[S_EX] = ex
                 sc[S_EZ] = ez
                 tb = 0.0  # the new segment starts paying out next step
+        energy[E_DAMP] += e_damp
+        energy[E_DRAG] += e_drag
         sc[S_T] = t + dt
         sc[S_NSTEPS] += 1.0
         steps += 1
@@ -912,6 +921,13 @@ class Train:
         v = self.elems[:, ET] if values is None else values
         sl = self._slices[name]
         return float(v[sl].max()) if sl.stop > sl.start else 0.0
+
+    def member_tensions(self, values: np.ndarray | None = None) -> dict[str, float]:
+        """:meth:`member_tension` of every member in one reduction (the history calls it at every sample)."""
+        if not hasattr(self, "_member_starts"):
+            self._member_starts = np.array([sl.start for sl in self._slices.values()], dtype=np.intp)
+        v = self.elems[:, ET] if values is None else values
+        return dict(zip(self._slices, np.maximum.reduceat(v, self._member_starts).tolist()))
 
     def strain_energy_j(self) -> float:
         """Elastic energy stored in the active elements (J)."""
