@@ -42,16 +42,16 @@ KNOWN_DEVIATIONS = {
     "ident:deployment:temp_suspension_line_each": "snatch follows the total impulse (Table 3)",
     "ident_halving": "the snatch after the slow pay-out is a sharper front than the default elements resolve",
     "scan_line_trend": "no constant pack resistance 0–400 N makes +20 °C anything but the lowest line snatch",
-    "flight_halving_extraction_line": "different events: 3.8 kN after the snatch (2.58 s) at the default elements, "
-                                      "4.3 kN in the pay-out (0.085 s) at half; far below the 19.86 kN belt",
+    "flight_halving_extraction_line": "pay-out peak at 0.08 s that the 2-element belt under-resolves: 3.4 / 4.3 / 4.7 kN "
+                                      "at ×1 / ×0.5 / ×0.25; far below the 19.86 kN belt",
     "flight_halving_canopy": "peak mid-canopy after the UAV takes the canopy up from behind, on a front the default "
-                             "0.25 m elements do not resolve: 75 / 90 / 94 kN at ×1 / ×0.5 / ×0.25",
+                             "0.25 m elements do not resolve: 75 / 86 / 93 kN at ×1 / ×0.5 / ×0.25",
     # uav_300m_35mps: deployment only, the canopy never inflates; the UAV overtakes its train and takes the slack
     # sling up at the hard point at 0.99 s (README "Known limitations")
     "uav_halving_extraction_line": "late, slack-train event: 3.4 / 4.3 / 4.7 kN at ×1 / ×0.5 / ×0.25",
     "uav_halving_canopy": "slack-train snatch: 8.3 / 11.7 / 10.5 kN at ×1 / ×0.5 / ×0.25",
-    "uav_halving_sling": "slack sling taken up at the hard point: 11.6 / 9.8 / 9.4 kN at ×1 / ×0.5 / ×0.25",
-    "uav_halving_vehicle_attachment": "slack sling taken up at the hard point: 11.6 / 8.4 / 8.9 kN at ×1 / ×0.5 / ×0.25",
+    "uav_halving_sling": "slack sling taken up at the hard point: 11.7 / 9.8 / 9.4 kN at ×1 / ×0.5 / ×0.25",
+    "uav_halving_vehicle_attachment": "slack sling taken up at the hard point: 11.7 / 8.4 / 8.9 kN at ×1 / ×0.5 / ×0.25",
 }
 
 
