@@ -233,3 +233,16 @@ def test_a_short_stiff_member_that_sets_the_global_step_is_named(tmp_path, capsy
     assert "train.extraction_line" in err and "set the time step" in err and "no subcycling" in err, err
     rc, err = _run(["run", "ground_10kg_p20", "--summary-json", str(tmp_path / "s.json")], capsys)
     assert rc == 0 and "set the time step" not in err, err  # shipped train: bounds within 4 % of each other
+
+
+def test_a_long_run_is_announced_before_it_starts():
+    """A 5 mm line element makes a 2 s ground test a ~10 min run: chute-sim says so up front (run_cost_note)."""
+    from chute_sim.scenario import load_scenario, scenario_from_dict
+    from chute_sim.simulation import run_cost_note
+
+    base = load_scenario(builtin_scenario_path("ground_10kg_p20"))
+    assert run_cost_note(base) is None  # the shipped test: ≈ 0.1 s
+    raw = base.to_dict()
+    raw["train"]["suspension_lines"]["element_length_m"] = 0.005
+    note = run_cost_note(scenario_from_dict(raw, "fine.yaml"))
+    assert note is not None and "elements" in note and "min" in note and "suspension_lines" in note, note

@@ -31,8 +31,8 @@ def _load(path: str):
 def _cmd_run(args: argparse.Namespace) -> int:
     from chute_sim.scenario import ScenarioError
     from chute_sim.convergence import unconverged_messages
-    from chute_sim.simulation import (convergence_check, load_kernels, rocket_temperature_note, run_scenario,
-                                      step_limit_note)
+    from chute_sim.simulation import (convergence_check, load_kernels, rocket_temperature_note, run_cost_note,
+                                      run_scenario, step_limit_note)
 
     try:
         sc = _load(args.scenario)
@@ -55,6 +55,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
         from chute_sim.recovery import RecoveryCli
 
         mortar = RecoveryCli(sc, bool(args.plot))
+    if not sc.extra:  # a plain deployment run: its length is known up front
+        note = run_cost_note(sc)
+        if note:
+            print(f"chute-sim: note: {sc.name}: {note}", file=sys.stderr, flush=True)
     kernel_load_s = load_kernels()  # numba's one-off cache load stays out of the real-time factor
     wall = time.perf_counter()
     try:

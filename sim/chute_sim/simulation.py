@@ -565,6 +565,25 @@ def step_limit_note(summary: dict[str, Any], ratio: float = 0.5) -> str | None:
             "softer short member, or a longer element_length_m, lifts it")
 
 
+#: Wall time per element-step of the chain kernel with history (s): ground_10kg_p20, 79 elements × 32 805 steps in
+#: 0.08 s on the reference machine (bench/bench_sim.py, 2026-12-12). Only for the up-front cost warning.
+ELEMENT_STEP_COST_S = 3.1e-8
+
+
+def run_cost_note(scenario: Scenario, warn_above_s: float = 30.0) -> str | None:
+    """A warning before a plain deployment run expected to take longer than ``warn_above_s`` of wall time
+    (steps × elements × :data:`ELEMENT_STEP_COST_S`); ``None`` otherwise."""
+    sim = Simulation(scenario, record_history=False)
+    n_el = sim.numerics_info["n_elements"]
+    steps = scenario.numerics["t_end_s"] / sim.dt_s
+    est_s = steps * n_el * ELEMENT_STEP_COST_S
+    if est_s <= warn_above_s:
+        return None
+    return (f"≈ {steps:.3g} steps of {1e6 * sim.dt_s:.2g} µs × {n_el} elements: expect ≈ {est_s / 60:.1f} min "
+            f"(limiting member: {sim.numerics_info['limiting_member']}); numerics.element_length_scale or "
+            "numerics.t_end_s shorten it")
+
+
 def rocket_temperature_note(summary: dict[str, Any]) -> str | None:
     """The warning a run outside seed 000's tested temperatures carries (``None`` inside −40…+45 °C)."""
     r = summary.get("rocket") or {}
