@@ -61,6 +61,23 @@ def test_history_keeps_the_peaks_between_samples(tmp_path):
                                                                                  rel=1e-8)
 
 
+def test_recovery_history_keeps_the_peaks_between_samples():
+    """Fire → touchdown: the 5 ms recovery rows missed the hard-point peak (43.7 of 46.5 kN, 17.9 of 19.0 g).
+    attachment_force_max_n / load_factor_max_g hold the maxima since the previous row — also while the chain
+    keeps its own 2 ms history (two readers of the same interval maxima, as with --plot)."""
+    from chute_sim.recovery import Recovery
+
+    rec = Recovery(load_scenario(builtin_scenario_path("uav_open_300m_p20")), record_chain_history=True)
+    s, h = rec.run()
+    assert max(h.array("attachment_force_max_n")) == pytest.approx(s["peak_tension_n"]["vehicle_attachment"],
+                                                                   rel=1e-12)
+    assert max(h.array("load_factor_max_g")) == pytest.approx(s["peak_vehicle_load_factor_g"], rel=1e-12)
+    assert max(h.array("attachment_force_n")) < 0.97 * s["peak_tension_n"]["vehicle_attachment"]  # still missed
+    chain = rec.sim.history
+    assert max(chain.array("tension_vehicle_attachment_max_n")) == pytest.approx(
+        s["peak_tension_n"]["vehicle_attachment"], rel=1e-12)
+
+
 def test_cli_bad_scenario_exit_code_and_message(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: x\nvehicle: {kind: ground}\nrocket: {mass_kg: -3}\n")

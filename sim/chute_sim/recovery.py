@@ -118,11 +118,14 @@ class Recovery:
         u = sim.uav_state()
         c = self.chain_canopy.state(sim.train, t)
         s = sim.train.sc
+        peak, lf_max = sim.interval_maxima()  # since the previous row: spikes between rows stay visible
         return {"t_s": t, "model": 0.0, "uav_x_m": u.x_m, "uav_altitude_m": u.altitude_m, "uav_vx_mps": u.vx_mps,
                 "uav_vz_mps": u.vz_mps, "canopy_x_m": c["x_m"], "canopy_z_m": c["z_m"], "canopy_vx_mps": c["vx_mps"],
                 "canopy_vz_mps": c["vz_mps"], "s_star": c["s_star"], "drag_area_m2": c["drag_area_m2"],
                 "added_mass_kg": c["added_mass_kg"], "canopy_drag_n": c["drag_force_n"],
                 "attachment_force_n": float(s[tr.S_FANCH]), "load_factor_g": u.load_factor_g,
+                "attachment_force_max_n": peak["vehicle_attachment"],
+                "load_factor_max_g": lf_max if sim.fired else u.load_factor_g,
                 "wake_factor": self.aero.wake.drag_factor() if self.aero.wake is not None else 1.0}
 
     def _track(self, row: dict[str, float]) -> None:
@@ -239,6 +242,7 @@ class Recovery:
                 "canopy_vz_mps": s.wp, "s_star": self.aero.area_ratio(smp.t_s), "drag_area_m2": smp.drag_area_m2,
                 "added_mass_kg": smp.added_mass_kg, "canopy_drag_n": smp.canopy_drag_n,
                 "attachment_force_n": smp.tension_n, "load_factor_g": smp.payload_load_factor_g,
+                "attachment_force_max_n": smp.tension_n, "load_factor_max_g": smp.payload_load_factor_g,
                 "wake_factor": smp.wake_factor}
 
     def _touchdown(self, row: dict[str, float]) -> None:
@@ -350,7 +354,7 @@ def plot_recovery(history: History, out_dir: str | Path, name: str = "recovery")
         ("drag area (C_D S)_p / m²", [("drag_area_m2", "drag area")]),
         ("added air mass / kg", [("added_mass_kg", "m_a")]),
         ("speed / (m/s)", [("uav_speed", "UAV"), ("canopy_speed", "canopy")]),
-        ("UAV load factor / g", [("load_factor_g", "n")]),
+        ("UAV load factor / g", [("load_factor_max_g", "n, max per sample interval"), ("load_factor_g", "n at the sample")]),
     ]
     cols = dict(history.columns)
     cols["uav_speed"] = list(np.hypot(history.array("uav_vx_mps"), history.array("uav_vz_mps")))

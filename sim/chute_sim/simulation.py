@@ -381,7 +381,7 @@ class Simulation:
             row[f"tension_{k}_n"] = v
         # maxima since the previous sample: a spike shorter than history_dt_s is in the summary's peaks, so it
         # must be in the CSV too (max of these columns = peak_tension_n)
-        el_max, anchor_max, lf_max = t.take_interval_maxima()
+        el_max, anchor_max, lf_max = self._take_interval_maxima()
         for k, v in self.member_tensions(el_max, anchor_max).items():
             row[f"tension_{k}_max_n"] = v
         row.update({"uav_x_m": u.x_m, "uav_altitude_m": u.altitude_m, "uav_vx_mps": u.vx_mps,
@@ -390,6 +390,23 @@ class Simulation:
                     "uav_load_factor_max_g": lf_max if not t.anchor_pinned else u.load_factor_g})
         row.update({f"energy_{k}_j": v for k, v in self.energy_terms().items()})
         self.history.append(row)
+
+    def _take_interval_maxima(self) -> tuple[np.ndarray, float, float]:
+        """The train's maxima since the last take (own history); also folded into what :meth:`interval_maxima`
+        gives an outside reader, so the two readers do not steal each other's peaks."""
+        got = self.train.take_interval_maxima()
+        acc = getattr(self, "_outside_maxima", None)
+        self._outside_maxima = got if acc is None else (np.maximum(acc[0], got[0]), max(acc[1], got[1]),
+                                                        max(acc[2], got[2]))
+        return got
+
+    def interval_maxima(self) -> tuple[dict[str, float], float]:
+        """Member tensions (N, :meth:`member_tensions` keys) and UAV load factor (g) at their maxima since this
+        was last called (an outside history sampling slower than the kernel, e.g. the recovery's)."""
+        self._take_interval_maxima()
+        el, anchor, lf = self._outside_maxima
+        self._outside_maxima = None
+        return self.member_tensions(el, anchor), lf
 
     def energy_terms(self) -> dict[str, float]:
         """Energy bookkeeping since fire (J): work in, change of kinetic/potential, strain, losses; ``residual`` = in − (stored + lost)."""
