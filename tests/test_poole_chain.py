@@ -153,3 +153,26 @@ def test_cli_refuses_a_cfl_violating_step(tmp_path, capsys):
     assert cli_main(["run", str(path), "--summary-json", str(tmp_path / "s.json")]) == 2
     err = capsys.readouterr().err
     assert "reference_solver.dt_s" in err and "eq. 27" in err, err
+
+
+@pytest.mark.xfail(strict=True, reason="known deviation (sim/VALIDATION.md, seed 001): with Poole's C on the "
+                   "reconstructed Fig. 15 line curves the vehicle end goes slack for 8–48 ms before bag strip")
+@pytest.mark.parametrize("name", ["poole_bl2", "poole_av4"])
+@pytest.mark.parametrize("solver", ["poole", "chain"])
+def test_tension_at_the_vehicle_never_zero_between_line_stretch_and_bag_strip(name, solver):
+    """Seed 001 p. 54: the flight-test tension at the vehicle never became zero; C was chosen to keep it so."""
+    from chute_sim.poole.validation import slack_at_vehicle_s
+
+    gap, t0, t1 = slack_at_vehicle_s(name, solver)
+    assert gap == 0.0, f"{name} [{solver}]: 0 N at the vehicle for {1e3 * gap:.0f} ms ({t0:.3f}–{t1:.3f} s)"
+
+
+@pytest.mark.xfail(strict=True, reason="known deviation (sim/VALIDATION.md, seed 001): the fourth (vent-edge) "
+                   "wave is generated 27–32 ms after the thesis' 0.991 s")
+@pytest.mark.parametrize("solver", ["poole", "chain"])
+def test_fourth_wave_from_the_vent_edge_within_15_ms(solver):
+    from chute_sim.poole.validation import BL2_VENT_WAVE_S, _summary
+
+    waves = {w["spike"]: w for w in _summary("poole_bl2", solver)["wave_events"]}
+    t = waves["vent edge"]["generated_s"]
+    assert abs(t - BL2_VENT_WAVE_S) <= 0.015, f"published {BL2_VENT_WAVE_S} s, ours {t:.4f} s (tol ±15 ms)"

@@ -30,7 +30,7 @@ def write_plots(history: History, out_dir: str | Path, title: str = "") -> list[
     ax.plot(t, history.array("rocket_displacement_m"), label="rocket displacement")
     ax.plot(t, history.array("deployed_length_m"), "--", label="length out of the container")
     ax.set_xlabel("time since fire / s")
-    ax.set_ylabel("distance from the container mouth / m")
+    ax.set_ylabel("rocket: distance travelled from its start in the tube\nlength out of the container / m")
     ax.set_title(f"{title} — rocket displacement (cf. seed 000 Fig. 15)")
     ax.grid(True)
     ax.legend()

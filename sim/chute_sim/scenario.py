@@ -148,7 +148,8 @@ MEMBER_DEFAULTS: dict[str, dict[str, tuple[Any, str]]] = {
     },
     "canopy": {
         "length_m": (11.0, SEED0 + " §3.2: canopy straight length ≈ 11 m"),
-        "mass_kg": (_CANOPY_MASS_10KG, SEED0 + ": 10 kg parachute minus 40 × 14 m of line"),
+        "mass_kg": (_CANOPY_MASS_10KG, SEED0 + ": 10 kg parachute minus 40 × 14 m of line at the assumed "
+                    "2.3 g/m"),
         "ea_n": (_CANOPY_EA, SEED0 + " Fig. 10 warp modulus 10.75 MPa × 0.1 mm × π R0 (fabric alone; "
                  "used only if force_strain is null)"),
         "force_strain": (_CANOPY_TABLE, "fabric EA (seed 000 Fig. 10) + 40 radial tapes with the suspension-line "
@@ -164,7 +165,8 @@ MEMBER_DEFAULTS: dict[str, dict[str, tuple[Any, str]]] = {
         "linear_density_kg_m": (_LINE_RHO, ASSUMED + ": 2 mm UHMWPE braid ≈ 2.3 g/m per line"),
         "ea_n": (materials.SEED000_LINE_EA_N, SEED0 + " §2.3: E 748.7 MPa × 0.196 mm² per line (the seed's "
                  "secant at 4.5 N; used only if force_strain is null)"),
-        "force_strain": (_LINE_TABLE, SEED0 + " §2.3 secant points 4.5 N/10 N, 2000 N at ε = 0.2 "
+        "force_strain": (_LINE_TABLE, SEED0 + " §2.3 secant points 4.5 N/10 N; the 2000 N strength (§2.2) "
+                         "placed at the test's maximum strain 0.2 is a reconstruction "
                          "(materials.seed000_suspension_line_curve)"),
         "n_lines": (_N_LINES, SEED0 + " Table 1: 40 gores"),
         "rated_strength_n": (materials.SEED000_LINE_STRENGTH_N, SEED0 + " §2.2 (per line)"),
@@ -190,7 +192,9 @@ MEMBER_FIELDS: dict[str, Field] = {
     "mass_kg": F("float", "kg", 1e-3, 1000, doc="total mass (canopy: replaces linear density)", nullable=True),
     "ea_n": F("float", "N per line", 1.0, 1e9, doc="axial stiffness EA (secant) of one line"),
     "n_lines": F("int", "", 1, 500, doc="parallel lines"),
-    "damping_ns": F("float", "N·s per line", 0, 1e4, 0.0465, POOLE + ": C per line (B/L-2)",
+    "damping_ns": F("float", "N·s per line", 0, 1e4, 0.0465, "seed 001 (Poole) p. 54 text: C per dacron line "
+                    "(B/L-2), chosen there to keep the vehicle tension above zero; applied to every member here "
+                    "(assumption)",
                     "strain-rate damping, T = n (EA ε + C dε/dt)"),
     "rated_strength_n": F("float", "N per line", 1, 1e7, doc="rated strength of one line", nullable=True),
     "payout_resistance_n": F("float", "N", 0, 1e5, doc="F_re while this member leaves the container (eq. 6); "

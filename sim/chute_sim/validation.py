@@ -203,7 +203,7 @@ def identified_rows() -> list[Row]:
                 f"{f / 26.7:.0f}× Poole's canopy-phase F_re (26.7 N, a bag-packed DGB): seed 000 names the container "
                 "friction as missing, with no value"),
             Row("ident_disp", f"{label}: ground test 10 kg +20 °C, rocket maximum displacement and its time",
-                "28–33 m at 0.70–1.05 s (seed sim 29.91 m at 0.80 s; test 31.36 m at ≈ 0.93 s)",
+                "issue 3 window 28–33 m at 0.70–1.05 s (seed sim 29.91 m at 0.80 s; test 31.36 m at ≈ 0.93 s)",
                 f"{d:.2f} m at {td:.3f} s", f"{_pct(d, 31.36)} vs test", "28 … 33 m and 0.70 … 1.05 s",
                 28.0 <= d <= 33.0 and 0.70 <= td <= 1.05, "predicted: only the line-stretch time was fitted"),
             Row("ident_mass_disp", f"{label}: 20 kg deploys less far and later than 10 kg",
@@ -355,12 +355,12 @@ def validation_rows() -> list[Row]:
     g = summary("ground_10kg_p20")
     d, td = g["rocket_max_displacement_m"], g["t_rocket_max_displacement_s"]
     rows.append(Row("ground_disp", "ground test 10 kg +20 °C: rocket maximum displacement",
-                    "28–33 m (seed sim 29.91 m; test 31.36 m, fully straight)", f"{d:.2f} m",
+                    "issue 3 window 28–33 m (seed sim 29.91 m; test 31.36 m, fully straight)", f"{d:.2f} m",
                     f"{_pct(d, 31.36)} vs test", "28 … 33 m", 28.0 <= d <= 33.0,
                     "ours reaches full stretch with the rocket still at speed; the soft toe of the line curve "
                     "stretches ≈ 2 m at the snatch"))
     rows.append(Row("ground_time", "ground test 10 kg +20 °C: time of maximum displacement",
-                    "0.70–1.05 s (seed sim 0.80 s; test ≈ 0.93 s)", f"{td:.3f} s", f"{_pct(td, 0.93)} vs test",
+                    "issue 3 window 0.70–1.05 s (seed sim 0.80 s; test ≈ 0.93 s)", f"{td:.3f} s", f"{_pct(td, 0.93)} vs test",
                     "0.70 … 1.05 s", 0.70 <= td <= 1.05))
     rows.append(Row("ground_stretch", "ground test 10 kg +20 °C: line stretch (all material out)",
                     "deployment complete ≈ 0.93 s (test)", f"{g['t_line_stretch_s']:.3f} s",

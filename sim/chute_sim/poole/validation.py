@@ -17,13 +17,48 @@ BL2_WAVES = [("band lower edge", 0.625, 0.659), ("band top edge", 0.709, 0.732),
 AV4_GENERATED = [("band lower edge", 0.961), ("band top edge", 1.048), ("disk lower edge", 1.072)]
 
 
+#: Seed 001 Fig. 9c: the fourth (vent-edge) tension wave is generated at 0.991 s on B/L-2.
+BL2_VENT_WAVE_S = 0.991
+
+
 @functools.lru_cache(maxsize=None)
-def _summary(name: str, solver: str) -> dict:
+def _run(name: str, solver: str) -> tuple:
     import chute_sim.mortar  # noqa: F401  (registers the scenario sections)
     from chute_sim.deployment_run import run_deployment
     from chute_sim.scenario import builtin_scenario_path, load_scenario
 
-    return run_deployment(load_scenario(builtin_scenario_path(name)), solver)[0]
+    return run_deployment(load_scenario(builtin_scenario_path(name)), solver)[:2]
+
+
+def _summary(name: str, solver: str) -> dict:
+    return _run(name, solver)[0]
+
+
+def slack_at_vehicle_s(name: str, solver: str) -> tuple[float, float, float]:
+    """Longest stretch (s) with zero tension at the vehicle between line stretch and bag strip, and its start/end.
+
+    Seed 001 p. 54: "the tension at the vehicle never became zero during either of the flight-test
+    deployments", and Poole chose the damping coefficient C to keep his computed tension above zero.
+    """
+    import numpy as np
+
+    s, h = _run(name, solver)
+    t, f = h.array("t_s"), h.array("tension_vehicle_attachment_n")
+    sel = (t >= s["t_line_stretch_s"]) & (t <= s["t_bag_strip_s"])
+    t, zero = t[sel], f[sel] <= 0.0
+    best = (0.0, float("nan"), float("nan"))
+    i = 0
+    while i < len(t):
+        if zero[i]:
+            j = i
+            while j + 1 < len(t) and zero[j + 1]:
+                j += 1
+            if t[j] - t[i] > best[0]:
+                best = (float(t[j] - t[i]), float(t[i]), float(t[j]))
+            i = j + 1
+        else:
+            i += 1
+    return best
 
 
 def _time_row(key: str, item: str, pub: float, ours: float | None, tol: float) -> Row:
@@ -43,9 +78,23 @@ def validation_rows() -> list[Row]:
                                   gen, waves[name]["generated_s"], 0.015))
             rows.append(_time_row(f"bl2_{solver}_hit_{name}", f"B/L-2 [{solver}]: wave from the {name} at the vehicle",
                                   strike, waves[name]["strikes_vehicle_s"], 0.015))
+        vent = waves.get("vent edge", {}).get("generated_s")
+        rows.append(_time_row(f"bl2_{solver}_gen_vent edge", f"B/L-2 [{solver}]: wave from the vent edge generated "
+                              "(fourth wave, Fig. 9c)", BL2_VENT_WAVE_S, vent, 0.015))
+        for name, label in (("poole_bl2", "B/L-2"), ("poole_av4", "AV-4")):
+            gap, t0, t1 = slack_at_vehicle_s(name, solver)
+            rows.append(Row(f"{name}_{solver}_no_slack", f"{label} [{solver}]: tension at the vehicle never zero "
+                            "between line stretch and bag strip",
+                            "never zero in the flight test; Poole chose C to keep his computed tension above zero "
+                            "(seed 001 p. 54)", "never zero" if gap == 0.0 else
+                            f"0 N for {1e3 * gap:.0f} ms ({t0:.3f}–{t1:.3f} s)", "—", "no zero", gap == 0.0,
+                            "Poole's C (0.0465 / 0.07 N·s per line) on our reconstructed line curves does not keep "
+                            "the vehicle end taut" if gap > 0.0 else ""))
         waves = {w["spike"]: w for w in a["wave_events"]}
         for name, gen in AV4_GENERATED:
-            rows.append(_time_row(f"av4_{solver}_gen_{name}", f"AV-4 [{solver}]: wave from the {name} generated",
+            rows.append(_time_row(f"av4_{solver}_gen_{name}", f"AV-4 [{solver}]: wave from the {name} generated"
+                                  + (" (the ejection speed was chosen to put line stretch just before it: not "
+                                     "independent)" if name == "band lower edge" else ""),
                                   gen, waves[name]["generated_s"], 0.020))
         pk = b["peak_tension_n"]["vehicle_attachment"]
         rows.append(Row(f"bl2_{solver}_peak", f"B/L-2 [{solver}]: peak tension at the vehicle",
