@@ -18,7 +18,7 @@ KEYS = [
     "deployment:mass_extraction", "deployment:mass_sling", "deployment:mass_lines", "deployment:temp_sling",
     "deployment:temp_suspension_line_each", "deployment:temp_extraction",
     "halving_disp", "halving_extraction_line", "halving_canopy", "halving_suspension_line_each",
-    "halving_suspension_lines_total", "halving_sling", "halving_vehicle_attachment", "timestep_halving",
+    "halving_suspension_lines_total", "halving_sling", "halving_vehicle_attachment", "timestep_halving", "flight_timestep_halving",
     "energy", "energy_whole_run", "no_nan", "stiffness_iteration", "strength",
     "ident_fit", "ident_disp", "ident_mass_disp", "ident_strength",
     "ident:deployment:mass_extraction", "ident:deployment:mass_sling", "ident:deployment:mass_lines",

@@ -152,6 +152,9 @@ class Simulation:
             allow_extrapolation=roc["allow_temperature_extrapolation"])
         self.canopy_aero = canopy_aero or tr.NoCanopyAero()
         self.record_history = record_history
+        # interval maxima kept for an outside reader (interval_maxima), once one has asked: None = nobody yet
+        self._outside_maxima: tuple[np.ndarray, float, float] | None = None
+        self._outside_reader = False
         self.train = tr.Train(scenario.members, head_mass_kg=self.device.mass_kg,
                               anchor_mass_kg=0.0 if self.ground else veh["mass_kg"], anchor_pinned=self.ground,
                               element_length_scale=num["element_length_scale"],
@@ -247,7 +250,6 @@ class Simulation:
         self._z_ref = np.full(self.train.n_nodes, self._uav[1])
         self._z_ref[0] = self.train.nodes[0, tr.NZ]
         self._ke0, _ = self.train.kinetic_potential_j(self.g, self._z_ref)
-        self._head_mass0_kg = float(self.train.nodes[0, tr.NM])
         if self.record_history:
             self._record()
 
@@ -395,14 +397,16 @@ class Simulation:
         """The train's maxima since the last take (own history); also folded into what :meth:`interval_maxima`
         gives an outside reader, so the two readers do not steal each other's peaks."""
         got = self.train.take_interval_maxima()
-        acc = getattr(self, "_outside_maxima", None)
-        self._outside_maxima = got if acc is None else (np.maximum(acc[0], got[0]), max(acc[1], got[1]),
-                                                        max(acc[2], got[2]))
+        if self._outside_reader:
+            acc = self._outside_maxima
+            self._outside_maxima = got if acc is None else (np.maximum(acc[0], got[0]), max(acc[1], got[1]),
+                                                            max(acc[2], got[2]))
         return got
 
     def interval_maxima(self) -> tuple[dict[str, float], float]:
         """Member tensions (N, :meth:`member_tensions` keys) and UAV load factor (g) at their maxima since this
         was last called (an outside history sampling slower than the kernel, e.g. the recovery's)."""
+        self._outside_reader = True
         self._take_interval_maxima()
         el, anchor, lf = self._outside_maxima
         self._outside_maxima = None
@@ -418,7 +422,7 @@ class Simulation:
         # in the material it pulls out (the released element starts at the strain of T_B)
         payout_loss = e[tr.E_PAYOUT_MODEL] - e[tr.E_RELEASE_SE]
         # burnt propellant leaves with the head's kinetic energy and its height above the head's reference
-        shed_kg = getattr(self, "_head_mass0_kg", float(t.nodes[0, tr.NM])) - float(t.nodes[0, tr.NM])
+        shed_kg = float(self._mass_tab[0] + t.head_base_mass_kg - t.nodes[0, tr.NM])  # head mass at ignition − now
         exhaust = e[tr.E_EXHAUST_KE] + self.g * (e[tr.E_EXHAUST_MZ] - shed_kg * self._z_ref[0])
         lost = e[tr.E_DRAG] + e[tr.E_DAMP] + payout_loss + e[tr.E_GROUND] + e[tr.E_TUBE] + exhaust
         ke0 = getattr(self, "_ke0", 0.0)

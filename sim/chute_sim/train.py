@@ -763,6 +763,7 @@ class Train:
         ne = len(l0s)
         n = ne + 1
         self.n_nodes = n
+        self._member_starts = np.array([sl.start for sl in self._slices.values()], dtype=np.intp)  # chain order
         self.anchor_index = n - 1
         self.element_mass_kg = np.asarray(masses)
         self.elems = np.zeros((ne, N_ELEM_COLS))
@@ -924,8 +925,6 @@ class Train:
 
     def member_tensions(self, values: np.ndarray | None = None) -> dict[str, float]:
         """:meth:`member_tension` of every member in one reduction (the history calls it at every sample)."""
-        if not hasattr(self, "_member_starts"):
-            self._member_starts = np.array([sl.start for sl in self._slices.values()], dtype=np.intp)
         v = self.elems[:, ET] if values is None else values
         return dict(zip(self._slices, np.maximum.reduceat(v, self._member_starts).tolist()))
 

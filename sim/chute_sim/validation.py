@@ -84,13 +84,15 @@ def worst_energy_residual(sim: Simulation, t_end_s: float, whole_run: bool = Fal
     """Fire ``sim`` and return the worst |residual| / thrust work and when (s), sampled as :func:`energy_residual`."""
     sim.fire()
     worst, t_worst, k = 0.0, 0.0, 1
+    t_ls = None  # first sample at or after line stretch (within one sample of it)
     while k * ENERGY_SAMPLE_S <= t_end_s + 1e-9:
         t = k * ENERGY_SAMPLE_S
         sim.advance_to(t)
         e = sim.energy_terms()
         if e["thrust_work"] > ENERGY_FLOOR_J and abs(e["residual"]) / e["thrust_work"] > worst:
             worst, t_worst = abs(e["residual"]) / e["thrust_work"], t
-        t_ls = sim.summary()["t_line_stretch_s"] if sim.train.stretched else None
+        if t_ls is None and sim.train.stretched:
+            t_ls = t
         if not whole_run and t_ls is not None and t > t_ls + 0.1:
             break
         k += 1
@@ -283,11 +285,27 @@ def flight_halving_rows(name: str = FLIGHT_SCENARIO, key: str = "flight_halving"
         c = rep["changes"][f"peak_tension_n.{k}"]
         rows.append(Row(f"{key}_{k}", f"in flight ({name}, {label}): halving the element length: peak tension {k}",
                         "change < 5 %",
-                        f"{c['default']:.0f} N → {c['fine']:.0f} N: {100 * c['relative_change']:.1f} % (quarter "
+                        f"{c['default']:.0f} N at {study[1.0]['t_peak_tension_s'][k]:.3f} s → {c['fine']:.0f} N at "
+                        f"{study[0.5]['t_peak_tension_s'][k]:.3f} s: {100 * c['relative_change']:.1f} % (quarter "
                         f"length: {study[0.25]['peak_tension_n'][k]:.0f} N)", "—", "< 5 %",
                         f"peak_tension_n.{k}" not in rep["not_converged"],
                         "no rated strength: no margin depends on it" if k == "canopy" else ""))
     return rows
+
+
+@functools.lru_cache(maxsize=None)
+def flight_timestep_row() -> Row:
+    """Halving the time step of the in-flight recovery (the run is converged in dt, issue 3)."""
+    from chute_sim.recovery import run_recovery
+
+    base = dict(resolution_study(FLIGHT_SCENARIO))[1.0]
+    rep = convergence.check_halving(load_scenario(builtin_scenario_path(FLIGHT_SCENARIO)), base, run_recovery,
+                                    convergence.peak_tension_limits(TENSION_KEYS), "time_step_halving")
+    ch = {k: rep["changes"][f"peak_tension_n.{k}"]["relative_change"] for k in TENSION_KEYS}
+    worst = max(ch, key=ch.get)
+    return Row("flight_timestep_halving", f"in flight ({FLIGHT_SCENARIO}): halving the time step, peak tensions",
+               "the run is converged (issue 3: peaks < 5 %)", f"worst peak {worst} {100 * ch[worst]:.2f} %", "—",
+               "< 5 %", rep["converged"])
 
 
 def resolution_table() -> str:
@@ -440,7 +458,8 @@ def validation_rows() -> list[Row]:
                     f"{summary('ground_10kg_p20')['deployment_peak_tension_n']['suspension_line_each']:.0f} N/line "
                     "(one linear secant does not reproduce the hardening curve's snatch), so the shipped "
                     "scenarios use the force–strain curve directly"))
-    return (rows + flight_halving_rows() + flight_halving_rows("uav_300m_35mps", "uav_halving", "deployment only, "
+    return (rows + flight_halving_rows() + [flight_timestep_row()]
+            + flight_halving_rows("uav_300m_35mps", "uav_halving", "deployment only, "
                                                                "no canopy inflation")
             + identified_rows())
 
