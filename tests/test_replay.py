@@ -1,10 +1,13 @@
 """Replay the committed closed-loop bags into fresh trigger and loads nodes (issue 7).
 
 For each bag in ``bags/``: ``chute-bag play`` publishes the recorded MAVLink-style inputs
-(``/uav/*``) and the plant's states (``/plant/*``) at 4× real time with ``/clock``; a fresh
+(``/uav/*``) and the plant's states (``/plant/*``) at 2× real time with ``/clock``; a fresh
 trigger and a fresh loads node follow ``/clock`` (``use_sim_time``). They must take the same
 decisions as recorded (fire or not, the reason, the fire time within one input period) and
-publish the same peak loads (within 1 %). Nothing here depends on wall time.
+publish the same peak loads (within 1 %). Nothing here depends on wall time, except that the inputs
+must arrive: the trigger's sensor queue is 10 deep and best effort, which at 4× (200 attitude msg/s) spans
+only 50 ms, and one fresh-clone run lost attitude samples in a VM stall there (the trigger rightly restarted
+its tumble persistence at the gap and fired on free fall 0.64 s later); 2× doubles that margin.
 """
 
 from __future__ import annotations
@@ -52,7 +55,7 @@ def test_replay_reproduces_decisions_and_peak_loads(name, nodes, ros_domain):
     try:
         trigger = nodes.start("trigger", "--ros-args", "-p", "use_sim_time:=true")
         loads = nodes.start("loads", "--ros-args", "-p", "use_sim_time:=true")
-        play = nodes.run("chute-bag", "play", str(bag), "--topics", *INPUT_TOPICS, "--rate", "4",
+        play = nodes.run("chute-bag", "play", str(bag), "--topics", *INPUT_TOPICS, "--rate", "2",
                          "--clock", "100", "--clock-each-message", "--wait-for-subscribers", "20", timeout=120)
         assert play.returncode == 0, play.stderr
         time.sleep(1.0)
