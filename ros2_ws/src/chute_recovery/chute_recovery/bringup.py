@@ -116,21 +116,27 @@ class Suite:
         return [(n, p.returncode) for n, p in self.procs if p.poll() is not None]
 
     def stop(self, timeout_s: float = 10.0) -> None:
-        """SIGINT each node (rclpy shuts down cleanly), then SIGKILL what is still there."""
-        for _, proc in reversed(self.procs):
+        """SIGINT the nodes one at a time in reverse start order, each after the previous has exited (rclpy shuts
+        down cleanly; SIGKILL after ``timeout_s`` in all): the recorder, started first, stops last, so it still
+        hears what the other nodes publish on their way out."""
+        deadline = time.monotonic() + timeout_s
+        for node, proc in reversed(self.procs):
             if proc.poll() is None:
                 try:
                     os.killpg(proc.pid, signal.SIGINT)
                 except ProcessLookupError:
                     pass
-        deadline = time.monotonic() + timeout_s
-        for node, proc in reversed(self.procs):
             try:
                 proc.wait(max(0.1, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
                 print(f"[up] {node.name} did not stop in {timeout_s} s: killed", flush=True)
                 os.killpg(proc.pid, signal.SIGKILL)
                 proc.wait()
+
+
+#: After the suite's end is decided, time for messages in flight to land (the loads node's answer to the plant's
+#: last train snapshot, and the recorder receiving it) before the first node is stopped.
+DRAIN_S = 0.5
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -195,6 +201,7 @@ def main(argv: list[str] | None = None) -> int:
             break
         time.sleep(0.1)
     print("[up] stopping", flush=True)
+    time.sleep(DRAIN_S)
     suite.stop()
     print("[up] stopped", flush=True)
     return rc
