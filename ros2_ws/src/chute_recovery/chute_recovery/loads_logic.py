@@ -59,13 +59,15 @@ class LoadsConfig:
     new_peak_min_interval_s: float = 0.1
     exceedance_hysteresis: float = 0.05
 
-    def rated(self) -> dict[str, float]:
-        """Rated strength per output member (NaN where not rated)."""
+    def rated(self, n_lines: int | None = None) -> dict[str, float]:
+        """Rated strength per output member (NaN where not rated); the lines' total is the per-line rating
+        × ``n_lines`` (the count the total tension is shared by; default ``n_suspension_lines``)."""
         def v(x):
             return math.nan if x is None else float(x)
         line = v(self.suspension_line_rated_n)
+        n = self.n_suspension_lines if n_lines is None else n_lines
         return {"extraction_line": v(self.extraction_line_rated_n), "canopy": v(self.canopy_rated_n),
-                "suspension_line_each": line, "suspension_lines_total": line * self.n_suspension_lines,
+                "suspension_line_each": line, "suspension_lines_total": line * n,
                 "sling": v(self.sling_rated_n), "vehicle_attachment": v(self.vehicle_attachment_rated_n)}
 
     def validate(self) -> list[str]:
@@ -234,6 +236,7 @@ class LoadsLogic:
         if self._t0_s is None:
             self._t0_s = snap.stamp_s
         t_fire = self._since_fire(snap.stamp_s)
+        self.rated = self.cfg.rated(self._n_lines(snap))  # the plant's line count, as for the tension per line
         tensions = self._member_tensions(snap)
         plant_peaks = self._plant_peaks(snap)
         events = []
