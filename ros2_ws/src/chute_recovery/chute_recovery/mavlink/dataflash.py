@@ -20,6 +20,7 @@ kind (t_i = t_g + i (t_next - t_g) / n), keeping every kind's stamps strictly in
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 from chute_recovery.mavlink import mavlink, mavutil
@@ -57,7 +58,7 @@ def load_dataflash(path: str | Path) -> list[tuple[float, Sample]]:
     out: list[tuple[float, Sample]] = []
     vehicle_type = mavlink.MAV_TYPE_QUADROTOR
     t0 = None
-    prev_att: tuple[float, float, float, float] | None = None
+    derive_rates: set[int] = set()  # ids of ATT samples whose rates are difference quotients
     gyro: tuple[float, float, float, float] | None = None  # (t, p, q, r)
     gps: tuple[float, float, float, float] | None = None  # (t, rel, amsl, v_up)
     armed = False
@@ -79,16 +80,13 @@ def load_dataflash(path: str | Path) -> list[tuple[float, Sample]]:
             gyro = (t, float(m.GyrX), float(m.GyrY), float(m.GyrZ))
         elif mtype == "ATT":
             roll, pitch, yaw = float(m.Roll) * DEG, float(m.Pitch) * DEG, _wrap(float(m.Yaw) * DEG)
-            if gyro is not None and t - gyro[0] < 0.1:
-                p, q, r = gyro[1:]
-            elif prev_att is not None and t > prev_att[0]:
-                dt = t - prev_att[0]
-                p, q, r = (_wrap(roll - prev_att[1]) / dt, (pitch - prev_att[2]) / dt, _wrap(yaw - prev_att[3]) / dt)
-            else:
-                p = q = r = 0.0
-            prev_att = (t, roll, pitch, yaw)
-            out.append((t, AttitudeSample(time_boot_ms=boot_ms, roll_rad=roll, pitch_rad=pitch, yaw_rad=yaw,
-                                          rollspeed_radps=p, pitchspeed_radps=q, yawspeed_radps=r, source="DF:ATT")))
+            fresh_gyro = gyro is not None and t - gyro[0] < 0.1
+            p, q, r = gyro[1:] if fresh_gyro else (0.0, 0.0, 0.0)
+            sample = AttitudeSample(time_boot_ms=boot_ms, roll_rad=roll, pitch_rad=pitch, yaw_rad=yaw,
+                                    rollspeed_radps=p, pitchspeed_radps=q, yawspeed_radps=r, source="DF:ATT")
+            if not fresh_gyro:
+                derive_rates.add(id(sample))  # after the stamps are spread (a shared stamp has dt = 0)
+            out.append((t, sample))
         elif mtype == "GPS" and int(getattr(m, "Status", 0)) >= 3:
             gps = (t, float(m.RelAlt), float(m.Alt), -float(m.VZ))
             height_m = gps[1]
@@ -122,7 +120,25 @@ def load_dataflash(path: str | Path) -> list[tuple[float, Sample]]:
                 1, 1, vehicle_type, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA, base_mode, 0, mode,
                 mavlink.MAV_STATE_ACTIVE if armed else mavlink.MAV_STATE_STANDBY, armed,
                 mavlink.MAV_LANDED_STATE_IN_AIR if in_air else mavlink.MAV_LANDED_STATE_ON_GROUND)))
-    return spread_stamps(out)
+    return _difference_rates(spread_stamps(out), derive_rates)
+
+
+def _difference_rates(samples: list[tuple[float, Sample]], ids: set[int]) -> list[tuple[float, Sample]]:
+    """Rates of the ATT samples in ``ids`` as difference quotients of successive ATT angles over their
+    (spread) stamps: p ~ d(roll)/dt, q ~ d(pitch)/dt, r ~ d(yaw)/dt, wrapped (module docstring); 0 for the first."""
+    out: list[tuple[float, Sample]] = []
+    prev: tuple[float, AttitudeSample] | None = None
+    for t, s in samples:
+        if isinstance(s, AttitudeSample):
+            if id(s) in ids:
+                if prev is not None and t > prev[0]:
+                    dt, a = t - prev[0], prev[1]
+                    s = replace(s, rollspeed_radps=_wrap(s.roll_rad - a.roll_rad) / dt,
+                                pitchspeed_radps=(s.pitch_rad - a.pitch_rad) / dt,
+                                yawspeed_radps=_wrap(s.yaw_rad - a.yaw_rad) / dt)
+            prev = (t, s)
+        out.append((t, s))
+    return out
 
 
 def spread_stamps(samples: list[tuple[float, Sample]], last_period_s: float = 0.1) -> list[tuple[float, Sample]]:
