@@ -22,6 +22,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/LoadEvent.msg"
   "msg/PlantDiagnostics.msg"
   "msg/Velocity.msg"
+  "msg/TrainRatings.msg"
   DEPENDENCIES std_msgs builtin_interfaces
 )
 

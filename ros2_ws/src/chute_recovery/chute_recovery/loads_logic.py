@@ -18,10 +18,13 @@ strains: ``chute_msgs/TrainState``), its canopy state and its UAV state it compu
   the first at once): a 1 kHz plant then raises <= 10 events/s per member, and the final peak is
   always reported within one interval of the snapshot that set it (the next snapshot after it).
 
-Rated strengths (REFERENCE §1, seed 000 §2.2 tensile tests): belts (extraction line, sling)
-19 860 N; suspension line 2000 N each (40 lines: seed 000 Table 1, 40 gores). The canopy has no
-rated strength in the seeds (margin NaN, no exceedance events); the hard point is not rated in the
-seeds either — by default it is given the sling belt's 19 860 N (assumption; set it per vehicle).
+Rated strengths: the plant's (``chute_msgs/TrainRatings``, from its scenario, the strengths
+chute_sim's summary uses: ``on_ratings``) for every member whose rating the operator did not set
+(``LoadsConfig.explicit``); the config's otherwise, and for a plant that sends none. Config defaults
+(REFERENCE §1, seed 000 §2.2 tensile tests): belts (extraction line, sling) 19 860 N; suspension
+line 2000 N each (40 lines: seed 000 Table 1, 40 gores). The canopy has no rated strength in the
+seeds (margin NaN, no exceedance events); the hard point is not rated in the seeds either — by
+default it is given the sling's rating (assumption; set it per vehicle).
 """
 
 from __future__ import annotations
@@ -36,6 +39,10 @@ MEMBER_ALIASES = {
     "extraction_line": "extraction_line", "canopy": "canopy", "suspension_lines": "suspension_lines",
     "suspension_line": "suspension_lines", "lines": "suspension_lines", "sling": "sling", "riser": "sling",
 }
+# the config field that rates each output member
+RATING_FIELDS = {"extraction_line": "extraction_line_rated_n", "canopy": "canopy_rated_n",
+                 "suspension_line_each": "suspension_line_rated_n", "suspension_lines_total": "suspension_line_rated_n",
+                 "sling": "sling_rated_n", "vehicle_attachment": "vehicle_attachment_rated_n"}
 BELT_STRENGTH_N = 19_860.0  # REFERENCE §1: 25-1000 aramid belt (extraction line and sling)
 LINE_STRENGTH_N = 2_000.0  # REFERENCE §1: 2-200 polyethylene suspension line, per line
 N_LINES = 40  # REFERENCE §1: 40 gores, one line per gore
@@ -58,6 +65,7 @@ class LoadsConfig:
     design_factor: float = 1.0
     new_peak_min_interval_s: float = 0.1
     exceedance_hysteresis: float = 0.05
+    explicit: frozenset[str] = frozenset()  # rating fields the operator set: they win over the plant's ratings
 
     def rated(self, n_lines: int | None = None) -> dict[str, float]:
         """Rated strength per output member (NaN where not rated); the lines' total is the per-line rating
@@ -80,6 +88,9 @@ class LoadsConfig:
                 errors.append(f"{name}={x} must be > 0 or None")
         if not isinstance(self.n_suspension_lines, int) or not 1 <= self.n_suspension_lines <= 500:
             errors.append(f"n_suspension_lines={self.n_suspension_lines} must be an integer 1..500")
+        unknown = sorted(set(self.explicit) - set(RATING_FIELDS.values()))
+        if unknown:
+            errors.append(f"explicit={unknown}: not rating fields ({sorted(set(RATING_FIELDS.values()))})")
         for name, lo, hi in (("design_factor", 1.0, 10.0), ("new_peak_min_interval_s", 0.0, 60.0), ("exceedance_hysteresis", 0.0, 0.9)):
             x = getattr(self, name)
             if not (math.isfinite(x) and lo <= x <= hi):
@@ -175,6 +186,7 @@ class LoadsLogic:
         if errors:
             raise ValueError("invalid loads config: " + "; ".join(errors))
         self.rated = self.cfg.rated()
+        self.plant_rated: dict[str, float] = {}  # the plant's scenario ratings (on_ratings)
         self.fire_time_s: float | None = None
         self._t0_s: float | None = None  # first snapshot, the time origin until the fire is known
         self.peaks = {m: _Peak() for m in MEMBERS}
@@ -222,6 +234,33 @@ class LoadsLogic:
         if math.isfinite(peak_g) and peak_g > self.peak_uav_g:
             self.peak_uav_g, self.peak_uav_time_s = peak_g, peak_time_s
 
+    def on_ratings(self, rated_n: dict[str, float], n_suspension_lines: int = 0) -> tuple[bool, list[str]]:
+        """The plant's rated strengths per member (``TrainRatings``: N, NaN = not rated). Returns (taken, notes):
+        refused (False) with the reason for an unknown member or a value neither NaN nor > 0 (nothing taken);
+        taken with a note per member where an operator-set rating overrides a different plant rating."""
+        bad = [f"{k}={v!r}" for k, v in rated_n.items()
+               if k not in RATING_FIELDS or not (math.isnan(v) or (math.isfinite(v) and v > 0))]
+        if bad:
+            self._reject(f"ratings: {', '.join(bad)} (expected {sorted(RATING_FIELDS)}, NaN or > 0 N)")
+            return False, [f"plant ratings refused: {self.rejection_reasons[-1]}"]
+        self.plant_rated = dict(rated_n)
+        n = n_suspension_lines if n_suspension_lines > 0 else self.cfg.n_suspension_lines
+        self.rated = self._rated(n)
+        own = self.cfg.rated(n)
+        return True, [f"{m}: operator rating {own[m]:g} N kept, the plant's scenario says {v:g} N"
+                      for m, v in rated_n.items() if RATING_FIELDS[m] in self.cfg.explicit
+                      and not (math.isnan(v) and math.isnan(own[m])) and v != own[m]]
+
+    def _rated(self, n_lines: int) -> dict[str, float]:
+        """Rating per member: the plant's where sent and the operator set none, else the config's; the lines'
+        total is always the per-line rating × ``n_lines``."""
+        out = self.cfg.rated(n_lines)
+        for member, value in self.plant_rated.items():
+            if RATING_FIELDS[member] not in self.cfg.explicit:
+                out[member] = value
+        out["suspension_lines_total"] = out["suspension_line_each"] * n_lines
+        return out
+
     def _reject(self, reason: str) -> None:
         self.rejected += 1
         self.rejection_reasons = (self.rejection_reasons + [reason])[-10:]
@@ -236,7 +275,7 @@ class LoadsLogic:
         if self._t0_s is None:
             self._t0_s = snap.stamp_s
         t_fire = self._since_fire(snap.stamp_s)
-        self.rated = self.cfg.rated(self._n_lines(snap))  # the plant's line count, as for the tension per line
+        self.rated = self._rated(self._n_lines(snap))  # the plant's line count, as for the tension per line
         tensions = self._member_tensions(snap)
         plant_peaks = self._plant_peaks(snap)
         events = []

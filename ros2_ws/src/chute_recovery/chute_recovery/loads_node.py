@@ -1,6 +1,7 @@
 """``loads`` node: thin rclpy shell around ``loads_logic.LoadsLogic`` (issue 6).
 
-Subscribes ``/plant/train`` (TrainState) and ``/plant/uav`` (UavState) reliable — their
+Subscribes ``/plant/ratings`` (TrainRatings, latched: the plant scenario's rated strengths, used for
+every member whose rating parameter was not set explicitly), ``/plant/train`` (TrainState) and ``/plant/uav`` (UavState) reliable — their
 plant-side peak hold is what the peaks are taken from —, ``/plant/canopy`` (CanopyState, sensor QoS)
 and ``/recovery/fire`` (latched; its stamp is the time origin of
 ``time_since_fire_s``). Publishes ``/loads/tensions`` (LineTensions, one per train snapshot) and
@@ -8,7 +9,8 @@ and ``/recovery/fire`` (latched; its stamp is the time origin of
 
 Parameters (read at start-up, a set at run time is refused; out-of-range values are logged and
 replaced by the default):
-rated strengths in N (0 = not rated), ``n_suspension_lines``, ``design_factor``,
+rated strengths in N (0 = not rated; only the fallback when set by nobody: the plant's ratings win
+over a default, an explicitly set one wins over the plant's, with a warning when they differ), ``n_suspension_lines``, ``design_factor``,
 ``new_peak_min_interval_s``, ``exceedance_hysteresis``.
 """
 
@@ -19,8 +21,8 @@ import traceback
 
 from rclpy.node import Node
 
-from chute_msgs.msg import CanopyState, FireEvent, LineTensions, LoadEvent, MemberLoad, TrainState, UavState
-from chute_recovery.loads_logic import LoadsConfig, LoadsLogic, TrainSnapshot
+from chute_msgs.msg import CanopyState, FireEvent, LineTensions, LoadEvent, MemberLoad, TrainRatings, TrainState, UavState
+from chute_recovery.loads_logic import RATING_FIELDS, LoadsConfig, LoadsLogic, TrainSnapshot
 from chute_recovery.qos import LATCHED, RELIABLE, SENSOR
 from chute_recovery.ros_util import declare_ranged, fill_message, refuse_runtime_sets, spin_node, stamp_to_s
 
@@ -48,7 +50,8 @@ class LoadsNode(Node):
             suspension_line_rated_n=v["suspension_line_rated_n"] or None, sling_rated_n=v["sling_rated_n"] or None,
             vehicle_attachment_rated_n=v["vehicle_attachment_rated_n"] or None,
             n_suspension_lines=int(round(v["n_suspension_lines"])), design_factor=v["design_factor"],
-            new_peak_min_interval_s=v["new_peak_min_interval_s"], exceedance_hysteresis=v["exceedance_hysteresis"])
+            new_peak_min_interval_s=v["new_peak_min_interval_s"], exceedance_hysteresis=v["exceedance_hysteresis"],
+            explicit=frozenset(n for n in set(RATING_FIELDS.values()) if n in self._parameter_overrides))
         self.logic = LoadsLogic(cfg)
         refuse_runtime_sets(self, PARAMS)
         self.pub_tensions = self.create_publisher(LineTensions, "/loads/tensions", RELIABLE)
@@ -57,6 +60,7 @@ class LoadsNode(Node):
         self.create_subscription(CanopyState, "/plant/canopy", self._on_canopy, SENSOR)
         self.create_subscription(UavState, "/plant/uav", self._on_uav, RELIABLE)
         self.create_subscription(FireEvent, "/recovery/fire", self._on_fire, LATCHED)
+        self.create_subscription(TrainRatings, "/plant/ratings", self._on_ratings, LATCHED)
         self._rejected_logged = 0
         self._resynchronised_logged = 0
         self.get_logger().info(f"loads ready: {cfg.n_suspension_lines} suspension lines, rated {self.logic.rated}")
@@ -65,6 +69,17 @@ class LoadsNode(Node):
         problem = self.logic.set_fire_time(stamp_to_s(m.header.stamp))
         if problem is not None:
             self.get_logger().warning(problem)
+
+    def _on_ratings(self, m: TrainRatings) -> None:
+        if len(m.member) != len(m.rated_strength_n):
+            self.get_logger().warning(f"plant ratings refused: {len(m.member)} members, {len(m.rated_strength_n)} ratings")
+            return
+        taken, notes = self.logic.on_ratings(dict(zip(m.member, m.rated_strength_n)), int(m.n_suspension_lines))
+        for note in notes:
+            self.get_logger().warning(note)
+        if taken:
+            self.get_logger().info(f"ratings of the plant's scenario {m.scenario!r}: {self.logic.plant_rated}; "
+                                   f"in use: {self.logic.rated}")
 
     def _on_canopy(self, m: CanopyState) -> None:
         self.logic.on_canopy(m.drag_force_n)

@@ -57,6 +57,22 @@ def steppable_simulation(scenario: Scenario) -> Simulation:
     return Simulation(scenario, record_history=False)
 
 
+def rated_strengths(scenario: Scenario) -> dict[str, float]:
+    """Rated strength per member key (N; NaN = not rated) as ``Simulation.summary`` computes its margins
+    (MS = cap / peak − 1): rating per line × ``n_lines`` for extraction line, canopy, sling and the lines'
+    total; one line's rating for ``suspension_line_each``; the vehicle attachment carries the whole sling."""
+    def cap(name: str, per_line: bool = False) -> float:
+        spec = scenario.member(name)
+        if spec.rated_strength_n is None:
+            return math.nan
+        return float(spec.rated_strength_n) * (1 if per_line else spec.n_lines)
+
+    return {"extraction_line": cap("extraction_line"), "canopy": cap("canopy"),
+            "suspension_line_each": cap("suspension_lines", per_line=True),
+            "suspension_lines_total": cap("suspension_lines"), "sling": cap("sling"),
+            "vehicle_attachment": cap("sling")}
+
+
 @dataclass(frozen=True)
 class ClosedLoopScenario:
     """A physics scenario (train, rocket, vehicle) and the flight the UAV flies before fire."""

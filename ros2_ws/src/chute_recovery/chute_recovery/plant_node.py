@@ -39,6 +39,7 @@ from chute_msgs.msg import (
     FireEvent,
     PlantDiagnostics,
     RocketState,
+    TrainRatings,
     TrainState,
     UavState,
     Velocity,
@@ -46,7 +47,7 @@ from chute_msgs.msg import (
 from chute_sim.attitude import ATTITUDE_FIELDS
 
 from chute_recovery.pacing import Pacer
-from chute_recovery.plant_core import UAV_SOURCES, PlantCore, UavInputs, load_closed_loop_scenario
+from chute_recovery.plant_core import UAV_SOURCES, PlantCore, UavInputs, load_closed_loop_scenario, rated_strengths
 from chute_recovery.qos import LATCHED, RELIABLE, SENSOR
 from chute_recovery.ros_util import (
     declare_ranged, refuse_runtime_sets, s_to_stamp, spin_once_or_shutdown, stamp_to_s, warn_undeclared_overrides,
@@ -123,6 +124,7 @@ class PlantNode(Node):
         self.pub_canopy = self.create_publisher(CanopyState, "/plant/canopy", SENSOR)
         self.pub_uav = self.create_publisher(UavState, "/plant/uav", RELIABLE)
         self.pub_diag = self.create_publisher(PlantDiagnostics, "/plant/diagnostics", LATCHED)
+        self.pub_ratings = self.create_publisher(TrainRatings, "/plant/ratings", LATCHED)
         self.pub_clock = self.create_publisher(Clock, "/clock", 10) if pacing == "fast" else None
         self.create_subscription(FireEvent, "/recovery/fire", self._on_fire, LATCHED)
         self.fire_request: FireEvent | None = None
@@ -134,6 +136,7 @@ class PlantNode(Node):
                       ("uav_rate_hz", "status_rate_hz", "state_rate_hz", "diagnostics_rate_hz")}
         self.step_errors = 0
         self.published: dict[str, int] = {}
+        self._publish_ratings()
 
     # -- parameters and inputs -------------------------------------------------------------------
 
@@ -290,6 +293,17 @@ class PlantNode(Node):
         c.phase, c.s_star, c.drag_area_m2, c.added_mass_kg = cs.phase, cs.s_star, cs.drag_area_m2, cs.added_mass_kg
         c.drag_force_n, c.x_m, c.z_m, c.vx_mps, c.vz_mps = cs.drag_force_n, cs.x_m, cs.z_m, cs.vx_mps, cs.vz_mps
         self._send(self.pub_canopy, c)
+
+    def _publish_ratings(self) -> None:
+        """The scenario's rated strengths, once, latched (the loads node's margins use them)."""
+        m = TrainRatings()
+        s_to_stamp(self.epoch0_s, m.header.stamp)
+        physics = self.core.scenario.physics
+        m.scenario = physics.name
+        rated = rated_strengths(physics)
+        m.member, m.rated_strength_n = list(rated), list(rated.values())
+        m.n_suspension_lines = self.core.n_suspension_lines
+        self._send(self.pub_ratings, m)
 
     def _send(self, publisher, msg) -> None:
         """Publish and count (the counts go out in /plant/diagnostics)."""
