@@ -46,3 +46,34 @@ def test_dataflash_text_log_rates_are_not_zeroed_by_shared_stamps():
                 f"stamps {e / DEG:.1f} deg/s (tolerance 1e-6 rad/s)")
         checked += 1
     assert checked > 100, f"only {checked} ATT pairs in the tumble window"
+
+
+_DF_HEADER = (  # text DataFlash FMT lines as ArduCopter 3.1 writes them (the tumble log's header)
+    "FMT, 128, 89, FMT, BBnNZ, Type,Length,Name,Format\n"
+    "FMT, 130, 45, GPS, BIHBcLLeeEefI, Status,TimeMS,Week,NSats,HDop,Lat,Lng,RelAlt,Alt,Spd,GCrs,VZ,T\n"
+    "FMT, 3, 6, MODE, Mh, Mode,ThrCrs\n"
+    "FMT, 13, 4, EV, B, Id\n"
+)
+
+
+@pytest.mark.parametrize("takeoff_events", [(28,), (16,), (28, 16)], ids=["NOT_LANDED", "TAKEOFF", "both"])
+def test_dataflash_takeoff_after_a_landing_is_airborne_again(tmp_path, takeoff_events):
+    """After EV LAND_COMPLETE (18) the loader kept ON_GROUND for the rest of the log: a copter that
+    touched down and took off again without disarming (EV NOT_LANDED 28, old firmware also TAKEOFF 16;
+    AP_Logger LogEvent) was never airborne again, so the offline trigger could never fire."""
+    lines = [_DF_HEADER, "MODE, STABILIZE, 352\n", "EV, 10\n"]
+    ms = 100_000_000
+
+    def gps(rel_m: float) -> str:
+        nonlocal ms
+        ms += 200  # 5 Hz fixes
+        return f"GPS, 3, {ms}, 1774, 9, 1.0, -39.49, 176.74, {rel_m:.2f}, {rel_m + 40:.2f}, 0.0, 0.0, 0.0, {ms}\n"
+
+    lines += [gps(2.0 * i) for i in range(10)] + ["EV, 18\n"] + [gps(0.0) for _ in range(5)]
+    lines += [f"EV, {e}\n" for e in takeoff_events] + [gps(5.0 + 10.0 * i) for i in range(30)]
+    path = tmp_path / "touch_and_go.log"
+    path.write_text("".join(lines))
+    status = [s for _, s in load_dataflash(path) if type(s).__name__ == "StatusSample"]
+    assert status[-1].armed and status[-1].landed_state == 2, (
+        f"last status at 295 m above home after EV {takeoff_events}: armed={status[-1].armed} "
+        f"landed_state={status[-1].landed_state}, expected armed and 2 (IN_AIR)")

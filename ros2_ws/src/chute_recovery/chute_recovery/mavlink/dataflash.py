@@ -7,9 +7,10 @@
 - GPS: RelAlt m above home, Alt m AMSL, VZ m/s positive DOWN -> vertical_speed = -VZ.
 - CTUN: BarAlt m above home (baro), CRate/CRt cm/s positive UP — used between GPS fixes (GPS is
   5 Hz, CTUN 10 Hz) with the latest GPS vertical speed, or CRate when no GPS is fresh.
-- MODE, EV (10 ARMED, 11 DISARMED, 16 TAKEOFF, 18 LAND_COMPLETE; ArduPilot AP_Logger LogEvent)
-  -> a StatusSample at 1 Hz and on each change. DataFlash has no landed state: IN_AIR is
-  inferred from armed and height above home > 2 m, ON_GROUND after LAND_COMPLETE or disarm.
+- MODE, EV (10 ARMED, 11 DISARMED, 16 TAKEOFF, 18 LAND_COMPLETE, 28 NOT_LANDED; ArduPilot AP_Logger
+  LogEvent) -> a StatusSample at 1 Hz and on each change. DataFlash has no landed state: IN_AIR is
+  inferred from armed and height above home > 2 m, ON_GROUND after LAND_COMPLETE or disarm until
+  the next ARMED, TAKEOFF or NOT_LANDED.
 
 Returns time-ordered (t_s, sample) with t_s the log's own timestamps (seconds). Text logs of
 old firmware stamp messages only at GPS fixes (0.2 s steps), so several samples of one kind share
@@ -28,7 +29,8 @@ from chute_recovery.mavlink.convert import AltitudeSample, AttitudeSample, Sampl
 
 NAN = float("nan")
 DEG = math.pi / 180.0
-EV_ARMED, EV_DISARMED, EV_TAKEOFF, EV_LAND_COMPLETE = 10, 11, 16, 18  # AP_Logger LogEvent ids
+# AP_Logger LogEvent ids (TAKEOFF 16 in old firmware only; NOT_LANDED 28 is logged when leaving the ground)
+EV_ARMED, EV_DISARMED, EV_TAKEOFF, EV_LAND_COMPLETE, EV_NOT_LANDED = 10, 11, 16, 18, 28
 AIRBORNE_HEIGHT_M = 2.0  # above home: clear of ground effect / GPS-baro offset at power-up
 GPS_FRESH_S = 0.5  # GPS logs at 5 Hz: two missed fixes
 
@@ -111,6 +113,8 @@ def load_dataflash(path: str | Path) -> list[tuple[float, Sample]]:
                 armed = False
             elif ev == EV_LAND_COMPLETE:
                 landed = True
+            elif ev in (EV_TAKEOFF, EV_NOT_LANDED):
+                landed = False
             last_status_t = -math.inf
         if t - last_status_t >= 1.0 and mode:
             last_status_t = t
