@@ -255,7 +255,8 @@ def cmd_play(args: argparse.Namespace, argv: list[str]) -> int:
     print(json.dumps({"published": stats.published, "wall_s": round(stats.wall_s, 3),
                       "max_lateness_s": round(stats.max_lateness_s, 4),
                       "p99_lateness_s": round(stats.lateness_percentile_s(0.99), 4),
-                      "damage": [str(d) for d in stats.damage]}), flush=True)
+                      "damage": [str(d) for d in stats.damage],
+                      "skipped": sorted(stats.skipped_topics)}), flush=True)
     node.destroy_node()
     rclpy.try_shutdown()
     return EXIT_DAMAGED if stats.damage else EXIT_OK

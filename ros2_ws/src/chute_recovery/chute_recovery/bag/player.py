@@ -7,8 +7,10 @@ still get latched messages while the player runs). ``clock_hz > 0`` publishes
 ``rosgraph_msgs/Clock`` = bag time ``t_0 + (w - w0) * rate`` at that rate (rosbag2 ``--clock``);
 ``clock_each_message`` also publishes the message's log time just before each message, so
 ``use_sim_time`` nodes never see a message from their future. Raw bytes are published as they
-are (``Publisher.publish(bytes)`` -> ``publish_raw``); a type that is not installed is skipped
-with an error.
+are (``Publisher.publish(bytes)`` -> ``publish_raw``); a type that is not installed, or whose
+recorded type hash (RIHS01, channel metadata ``topic_type_hash``) differs from the installed
+definition's (the bytes follow another layout: subscribers would drop or misread them), is skipped
+with an error and listed in ``PlayStats.skipped_topics``.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from rosgraph_msgs.msg import Clock
 from chute_recovery.bag.qos_yaml import adapt_offer, profile
 from chute_recovery.bag.reader import BagReader, Damage, RawMessage
 from chute_recovery.bag.ros_qos import to_rclpy
+from chute_recovery.bag.schema import full_type_name, type_hash
 from chute_recovery.ros_util import message_class
 
 _CLOCK_QOS = profile(depth=1, reliability="reliable", durability="volatile")  # rosbag2 publishes /clock keep-last 1
@@ -130,12 +133,13 @@ class Player:
         self.clock_pub = node.create_publisher(Clock, "/clock", to_rclpy(_CLOCK_QOS)) if (clock_hz or clock_each_message) else None
         # publishers up front (so subscribers can match before the first message): from
         # metadata.yaml, or for a bare .mcap from a walk of its channels
-        known = [(t.name, t.type, t.offered_qos_profiles) for t in self.reader.metadata.topics] if (
-            self.reader.metadata is not None) else [
-            (ch.topic, ch.type, ch.offered_qos_profiles) for ch in self.reader.channels().values()]
-        for name, type_name, offers in known:
+        known = [(t.name, t.type, t.offered_qos_profiles, t.type_description_hash)
+                 for t in self.reader.metadata.topics] if self.reader.metadata is not None else [
+            (ch.topic, ch.type, ch.offered_qos_profiles, ch.type_description_hash)
+            for ch in self.reader.channels().values()]
+        for name, type_name, offers, recorded_hash in known:
             if self._selected(name):
-                self._publisher(name, type_name, offers)
+                self._publisher(name, type_name, offers, recorded_hash)
 
     def _selected(self, topic: str) -> bool:
         if self.exclude is not None and self.exclude.fullmatch(topic):
@@ -144,13 +148,21 @@ class Player:
             return True
         return topic in self.topics or bool(self.regex and re.fullmatch(self.regex, topic))
 
-    def _publisher(self, topic: str, type_name: str, offers: list[dict]) -> Publisher | None:
+    def _publisher(self, topic: str, type_name: str, offers: list[dict], recorded_hash: str = "") -> Publisher | None:
         if topic in self.publishers or topic in self.stats.skipped_topics:
             return self.publishers.get(topic)
         try:
             cls = message_class(type_name)
         except (ImportError, AttributeError, ValueError) as exc:
             self.node.get_logger().error(f"not playing {topic}: type {type_name} is not installed ({exc})")
+            self.stats.skipped_topics.add(topic)
+            return None
+        known_hash = recorded_hash.startswith("RIHS") and not recorded_hash.endswith("_" + "0" * 64)  # 0: unknown
+        installed = type_hash(full_type_name(type_name)) if known_hash else ""
+        if installed and installed != recorded_hash:
+            self.node.get_logger().error(
+                f"not playing {topic}: {type_name} was recorded with another definition (type hash {recorded_hash}) "
+                f"than the installed one ({installed}); subscribers could not decode it: record the bag again")
             self.stats.skipped_topics.add(topic)
             return None
         out_topic = self.remap.get(topic, topic)
@@ -193,7 +205,7 @@ class Player:
             if not self.node.context.ok():  # SIGINT/SIGTERM: rclpy shut the context down
                 self.stopped = True
                 return
-            pub = self._publisher(m.topic, m.type, m.channel.offered_qos_profiles)
+            pub = self._publisher(m.topic, m.type, m.channel.offered_qos_profiles, m.channel.type_description_hash)
             if pub is None:
                 continue
             if t0 is None:
