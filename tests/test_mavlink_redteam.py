@@ -77,3 +77,65 @@ def test_dataflash_takeoff_after_a_landing_is_airborne_again(tmp_path, takeoff_e
     assert status[-1].armed and status[-1].landed_state == 2, (
         f"last status at 295 m above home after EV {takeoff_events}: armed={status[-1].armed} "
         f"landed_state={status[-1].landed_state}, expected armed and 2 (IN_AIR)")
+
+
+# ------------------------------------------------------------------------------ TERRAIN_REPORT (#136)
+
+from chute_recovery.mavlink import mavlink  # noqa: E402
+from chute_recovery.mavlink.convert import AltitudeSample, MavlinkConverter  # noqa: E402
+
+LAT_E7, LON_E7 = 473977000, 85456000  # 47.3977 N, 8.5456 E
+
+
+def _feed(conv: MavlinkConverter, msg, now_s: float) -> list:
+    enc = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    parser = mavlink.MAVLink(None)
+    parser.robust_parsing = True
+    out = []
+    for m in parser.parse_buffer(bytes(msg.pack(enc))) or []:
+        out += conv.convert(m, now_s)
+    return out
+
+
+def _gpi(conv: MavlinkConverter, now_s: float, relative_m: float, sink_mps: float, lat_e7: int = LAT_E7):
+    enc = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    msg = enc.global_position_int_encode(int(now_s * 1000), lat_e7, LON_E7, int((relative_m + 400.0) * 1000),
+                                         int(relative_m * 1000), 2500, 0, int(sink_mps * 100), 0)
+    [alt] = [s for s in _feed(conv, msg, now_s) if isinstance(s, AltitudeSample)]
+    return alt
+
+
+def _terrain_report(conv: MavlinkConverter, now_s: float, current_height_m: float, lat_e7: int = LAT_E7) -> None:
+    enc = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    # lat, lon, spacing 100 m, terrain_height AMSL, current_height (vehicle above that terrain), pending, loaded
+    _feed(conv, enc.terrain_report_encode(lat_e7, LON_E7, 100, 420.0, current_height_m, 0, 56), now_s)
+
+
+def test_terrain_height_follows_the_vehicle_between_1_hz_terrain_reports():
+    """ArduPilot sends TERRAIN_REPORT at ~1 Hz (EXTRA3 stream); current_height = height above home +
+    (home terrain - terrain here) at that instant. The converter stamped that one number on every
+    GLOBAL_POSITION_INT sample for 1.5 s, and terrain has priority over relative_home in the trigger:
+    falling at 30 m/s the height above terrain read up to 42 m high, so a fire at 'the floor' could be
+    42 m below it. Between reports the height above terrain must move with the vehicle."""
+    conv = MavlinkConverter()
+    _gpi(conv, 10.0, 300.0, 30.0)
+    _terrain_report(conv, 10.0, 280.0)  # terrain here 20 m above home
+    for i in range(1, 36):
+        t = 10.0 + 0.04 * i
+        rel = 300.0 - 30.0 * 0.04 * i
+        alt = _gpi(conv, t, rel, 30.0)
+        assert alt.altitude_terrain_m == pytest.approx(rel - 20.0, abs=0.01), (
+            f"t={t:.2f} s, {rel:.1f} m above home, terrain 20 m above home: height above terrain ours "
+            f"{alt.altitude_terrain_m:.2f} m, expected {rel - 20.0:.2f} m (tolerance 0.01 m)")
+
+
+def test_a_terrain_report_for_another_place_is_not_the_vehicles_height():
+    """TERRAIN_REPORT also answers a GCS's TERRAIN_CHECK for any lat/lon, and then current_height is the
+    vehicle's height above the terrain *there* (MAVLink common.xml; ArduPilot AP_Terrain). A report
+    5 km away (here: 900 m, a valley) was taken as the vehicle's height above terrain."""
+    conv = MavlinkConverter()
+    _gpi(conv, 10.0, 300.0, 0.0)
+    _terrain_report(conv, 10.0, 900.0, lat_e7=LAT_E7 + 450000)  # 0.045 deg north: 5.0 km
+    alt = _gpi(conv, 10.04, 300.0, 0.0)
+    assert math.isnan(alt.altitude_terrain_m), (
+        f"terrain height from a report 5 km away: ours {alt.altitude_terrain_m} m, expected NaN (unknown)")

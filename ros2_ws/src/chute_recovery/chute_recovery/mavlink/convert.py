@@ -18,8 +18,13 @@ shell copies them one to one. Conventions (MAVLink common.xml field docs):
   vy/100, -vz/100 (cm/s NED -> m/s, up positive), with groundspeed/airspeed of a fresh VFR_HUD
   merged in (NaN otherwise). A VFR_HUD while no #33 is fresh gives a velocity sample with
   north/east NaN, up = climb, and its two speeds (airspeed then stands in for ground speed).
-- TERRAIN_REPORT (#136, ArduPilot): current_height m above terrain when terrain data is loaded
-  (spacing > 0 and pending == 0) -> altitude_terrain_m (ArduPilot sends no ALTITUDE).
+- TERRAIN_REPORT (#136, ArduPilot): current_height m above the terrain at the report's lat/lon
+  when terrain data is loaded (spacing > 0 and pending == 0) -> altitude_terrain_m (ArduPilot sends
+  no ALTITUDE). ArduPilot computes it as height above home + (home terrain - terrain there) and
+  sends it at ~1 Hz, so the offset d = current_height - relative_alt (GLOBAL_POSITION_INT fresh at
+  the report) is kept and each sample gets altitude_terrain_m = altitude_relative_m + d. A report
+  farther than ``TERRAIN_SAME_PLACE_M`` from the vehicle (an answer to a TERRAIN_CHECK for another
+  place) or without a fresh position is not the vehicle's terrain and is ignored.
 - HEARTBEAT (#0) + EXTENDED_SYS_STATE (#245): armed = base_mode & MAV_MODE_FLAG_SAFETY_ARMED;
   mode names from pymavlink's ``mode_string_v10`` (ArduPilot per vehicle type, PX4 main/sub).
 - HIGHRES_IMU (#105): m/s^2 specific force (body FRD), rad/s; load factor n = |a| / g0.
@@ -47,6 +52,10 @@ ALTITUDE_UNKNOWN_BELOW_M = -1000.0  # MAVLink ALTITUDE.altitude_terrain: "< -100
 # A receive-time freshness for merging fields of different messages into one altitude sample:
 # ArduPilot and PX4 stream each at >= 1 Hz by default, so 1.5 s tolerates one lost message.
 FIELD_FRESH_S = 1.5
+# A TERRAIN_REPORT this far from the vehicle's position is about another place: ArduPilot's default
+# TERRAIN_SPACING grid is 100 m, and the vehicle moves < 75 m in FIELD_FRESH_S at 50 m/s.
+TERRAIN_SAME_PLACE_M = 100.0
+EARTH_RADIUS_M = 6_371_000.0  # mean Earth radius (IUGG), for the equirectangular distance
 # time_usec above this is Unix-epoch time, not time since boot (1e15 us = 31.7 years)
 EPOCH_USEC_THRESHOLD = 10**15
 # vehicle heartbeats only: not a GCS, gimbal, ADS-B, onboard computer or parachute (as mavutil)
@@ -130,6 +139,14 @@ def quaternion_to_euler(w: float, x: float, y: float, z: float) -> tuple[float, 
         raise ValueError(f"quaternion ({w}, {x}, {y}, {z}) has no usable norm")
     roll, pitch, yaw = QuaternionBase([w / norm, x / norm, y / norm, z / norm]).euler
     return float(roll), float(pitch), float(yaw)
+
+
+def distance_m(lat1_e7: int, lon1_e7: int, lat2_e7: int, lon2_e7: int) -> float:
+    """Ground distance (m) of two MAVLink positions (degE7), equirectangular: R * hypot(dphi, cos(phi) dlambda)."""
+    phi = math.radians(0.5 * (lat1_e7 + lat2_e7) * 1e-7)
+    dphi = math.radians((lat2_e7 - lat1_e7) * 1e-7)
+    dlam = math.radians((lon2_e7 - lon1_e7) * 1e-7)
+    return EARTH_RADIUS_M * math.hypot(dphi, math.cos(phi) * dlam)
 
 
 def mode_name(msg: Any) -> str:
@@ -256,11 +273,11 @@ class MavlinkConverter:
         hud = self._fresh(self._hud, now_s)
         return float(hud.climb) if hud is not None else NAN
 
-    def _terrain_m(self, alt: Any, now_s: float) -> float:
+    def _terrain_m(self, alt: Any, relative_m: float, now_s: float) -> float:
         if alt is not None and math.isfinite(alt.altitude_terrain) and alt.altitude_terrain >= ALTITUDE_UNKNOWN_BELOW_M:
             return float(alt.altitude_terrain)
-        terrain = self._fresh(self._terrain, now_s)
-        return NAN if terrain is None else terrain
+        offset_m = self._fresh(self._terrain, now_s)  # home terrain - terrain under the vehicle
+        return NAN if offset_m is None else relative_m + offset_m
 
     @staticmethod
     def _clearance_m(alt: Any) -> float:
@@ -306,7 +323,7 @@ class MavlinkConverter:
             altitude_amsl_m=amsl,
             altitude_local_m=float(alt.altitude_local) if alt is not None else NAN,
             altitude_relative_m=relative,
-            altitude_terrain_m=self._terrain_m(alt, now_s),
+            altitude_terrain_m=self._terrain_m(alt, relative, now_s),
             bottom_clearance_m=self._clearance_m(alt),
             vertical_speed_mps=self._vertical_speed(now_s),
             source=source,
@@ -356,8 +373,10 @@ class MavlinkConverter:
         return [self._merged_altitude(now_s, self._boot_ms_now(now_s), "VFR_HUD"), velocity]
 
     def _terrain_report(self, msg: Any, now_s: float) -> list[Sample]:
-        if msg.spacing > 0 and msg.pending == 0 and math.isfinite(msg.current_height):
-            self._terrain = (now_s, float(msg.current_height))
+        gpi = self._fresh(self._gpi, now_s)
+        if msg.spacing > 0 and msg.pending == 0 and math.isfinite(msg.current_height) and gpi is not None \
+                and distance_m(gpi.lat, gpi.lon, msg.lat, msg.lon) <= TERRAIN_SAME_PLACE_M:
+            self._terrain = (now_s, float(msg.current_height) - gpi.relative_alt / 1000.0)
         return []
 
     def _heartbeat(self, msg: Any, now_s: float) -> list[Sample]:

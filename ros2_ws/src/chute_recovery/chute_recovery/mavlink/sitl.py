@@ -34,10 +34,9 @@ from chute_sim.flight import Failure as FlightFailure
 from chute_sim.flight import FlightConfig, FlightEmulator, FlightSample, load_flight_config
 
 from chute_recovery.mavlink import mavlink, mavutil
-from chute_recovery.mavlink.convert import G0_MPS2
+from chute_recovery.mavlink.convert import EARTH_RADIUS_M, G0_MPS2
 
 HOME_LAT_DEG, HOME_LON_DEG = 47.3977, 8.5456  # PX4 SITL's default home (Zurich)
-EARTH_RADIUS_M = 6_371_000.0
 ARDUPLANE_FBWA, ARDUPLANE_AUTO = 5, 10  # ArduPlane custom modes (mode_mapping_apm)
 DEFAULT_RATES_HZ = {
     "ATTITUDE": 50.0, "GLOBAL_POSITION_INT": 25.0, "ALTITUDE": 25.0, "VFR_HUD": 10.0,
