@@ -134,6 +134,44 @@ class Suite:
                 proc.wait()
 
 
+#: A recording bring-up holds the plant's clock this long at most for the recorder (and trigger, loads) to subscribe.
+RECORD_WAIT_S = 30.0
+_WAIT_PARAMS = ("wait_for_subscribers_s", "wait_for_subscriber_count")
+
+
+def _params_file_plant_keys(params_file: Path | None) -> set[str]:
+    """Parameter names a ROS 2 parameter file sets for the plant (its ``plant`` or ``/**`` section)."""
+    if params_file is None or not params_file.exists():
+        return set()
+    import yaml
+
+    try:
+        raw = yaml.safe_load(params_file.read_text()) or {}
+    except yaml.YAMLError:
+        return set()  # the plant itself reports a broken file
+    keys: set[str] = set()
+    for section in ("plant", "/plant", "/**"):
+        entry = raw.get(section) if isinstance(raw, dict) else None
+        if isinstance(entry, dict) and isinstance(entry.get("ros__parameters"), dict):
+            keys |= set(entry["ros__parameters"])
+    return keys
+
+
+def recording_start_overrides(selected: list[SuiteNode], overrides: list[str], params_file: Path | None) -> list[str]:
+    """Plant overrides that make a recording complete from its first message: hold the clock until every waited
+    plant topic has the recorder as a subscriber too (+1 on the trigger's /uav/* and loads' /plant/* when both
+    run), at most ``RECORD_WAIT_S``. Without them the plant starts at once and the recorder, still matching,
+    loses the first messages of every topic. A value the operator gave (-p or the parameter file) is kept."""
+    names = {n.executable for n in selected}
+    if "plant" not in names:
+        return []
+    given = {item.partition(".")[2].partition(":=")[0] for item in overrides if item.startswith("plant.")}
+    given |= _params_file_plant_keys(params_file)
+    count = 1 + int("trigger" in names and "loads" in names)
+    values = {"wait_for_subscribers_s": RECORD_WAIT_S, "wait_for_subscriber_count": count}
+    return [f"plant.{k}:={values[k]}" for k in _WAIT_PARAMS if k not in given]
+
+
 #: After the suite's end is decided, time for messages in flight to land (the loads node's answer to the plant's
 #: last train snapshot, and the recorder receiving it) before the first node is stopped.
 DRAIN_S = 0.5
@@ -174,6 +212,8 @@ def main(argv: list[str] | None = None) -> int:
     params = args.params_file or default_params_file()
     if params is not None and not params.exists():
         parser.error(f"parameter file {params} does not exist")
+    if args.record is not None:
+        args.overrides = recording_start_overrides(selected, args.overrides, params) + args.overrides
     exe_dir = executable_dir()
     suite = Suite()
     stop_requested = False
