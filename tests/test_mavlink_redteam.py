@@ -139,3 +139,70 @@ def test_a_terrain_report_for_another_place_is_not_the_vehicles_height():
     alt = _gpi(conv, 10.04, 300.0, 0.0)
     assert math.isnan(alt.altitude_terrain_m), (
         f"terrain height from a report 5 km away: ours {alt.altitude_terrain_m} m, expected NaN (unknown)")
+
+
+# ------------------------------------------------------------------------------ ALTITUDE slower than GLOBAL_POSITION_INT
+
+from chute_recovery import trigger_logic as tl  # noqa: E402
+from chute_recovery.mavlink.offline import run_trigger  # noqa: E402
+
+
+def _px4_stream(altitude_hz: float, seconds: float = 10.0, sink_from_s: float = 2.0, sink_mps: float = 25.0):
+    """(t, sample) of a PX4-like link: ATTITUDE 50 Hz, GLOBAL_POSITION_INT 25 Hz, ALTITUDE at ``altitude_hz``
+    (bottom clearance 900 m at 1000 m above home, i.e. ground 100 m above home), HEARTBEAT armed +
+    EXTENDED_SYS_STATE IN_AIR 1 Hz; level at 1000 m, then sinking at ``sink_mps`` from ``sink_from_s``."""
+    enc = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    parser = mavlink.MAVLink(None)
+    parser.robust_parsing = True
+    conv, out = MavlinkConverter(), []
+
+    def feed(msg, t):
+        for m in parser.parse_buffer(bytes(msg.pack(enc))) or []:
+            out.extend((t, s) for s in conv.convert(m, t))
+
+    alt_every = round(50 / altitude_hz)
+    for i in range(int(seconds * 50)):
+        t = 0.02 * i
+        vz = sink_mps if t > sink_from_s else 0.0
+        h = 1000.0 - sink_mps * max(0.0, t - sink_from_s)
+        feed(enc.attitude_encode(int(t * 1000), 0, 0, 0, 0, 0, 0), t)
+        if i % 2 == 0:
+            feed(enc.global_position_int_encode(int(t * 1000), LAT_E7, LON_E7, int((h + 400) * 1000), int(h * 1000),
+                                                0, 0, int(vz * 100), 0), t)
+        if i % alt_every == 0:
+            feed(enc.altitude_encode(int(t * 1e6), h, h + 400, h, h, -2000.0, h - 100.0), t)
+        if i % 50 == 0:
+            feed(enc.heartbeat_encode(mavlink.MAV_TYPE_FIXED_WING, mavlink.MAV_AUTOPILOT_PX4,
+                                      mavlink.MAV_MODE_FLAG_SAFETY_ARMED, 0, mavlink.MAV_STATE_ACTIVE), t)
+            feed(enc.extended_sys_state_encode(0, mavlink.MAV_LANDED_STATE_IN_AIR), t)
+    return out
+
+
+def test_a_slow_altitude_stream_does_not_silence_a_fast_global_position_int():
+    """GLOBAL_POSITION_INT yielded altitude samples only while no ALTITUDE was fresh (1.5 s), so an
+    ALTITUDE stream at PX4's normal-link default of 1 Hz (the bridge asks for 25 Hz; a busy radio link
+    may not get it) cut the 25 Hz GPI altitude to 1 Hz: with 1 s between altitude samples (> the 0.5 s
+    stale timeout) sink_rate never persisted — 8 s of 25 m/s sink from 1000 m did not fire."""
+    samples = _px4_stream(altitude_hz=1.0)
+    alts = [(t, s) for t, s in samples if isinstance(s, AltitudeSample)]
+    rate_hz = (len(alts) - 1) / (alts[-1][0] - alts[0][0])
+    assert rate_hz >= 24.0, f"altitude samples at {rate_hz:.1f} Hz with GPI 25 Hz + ALTITUDE 1 Hz (expected >= 24 Hz)"
+    result = run_trigger(samples)
+    assert result.fire is not None and result.fire.reason == "sink_rate", (result.fire, result.active)
+    assert 3.0 <= result.fire.stamp_s <= 3.3, (
+        f"sink from 2.0 s, 1.0 s persistence: fired at {result.fire.stamp_s:.2f} s (expected 3.0-3.3 s)")
+
+
+def test_gpi_samples_carry_the_altitude_messages_clearance_moved_with_the_vehicle():
+    """Between 1 Hz ALTITUDE messages the GPI samples take its bottom_clearance (the trigger's first
+    height source); it must move with the vehicle's altitude change since, not stay 1 s old."""
+    samples = _px4_stream(altitude_hz=1.0)
+    checked = 0
+    for t, s in samples:
+        if isinstance(s, AltitudeSample) and s.source == "GLOBAL_POSITION_INT" and t > 2.0:
+            expected = s.altitude_relative_m - 100.0
+            assert s.bottom_clearance_m == pytest.approx(expected, abs=0.01), (
+                f"t={t:.2f} s: bottom clearance ours {s.bottom_clearance_m:.2f} m, expected {expected:.2f} m "
+                "(ground 100 m above home; tolerance 0.01 m)")
+            checked += 1
+    assert checked > 100

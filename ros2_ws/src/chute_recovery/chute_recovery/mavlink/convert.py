@@ -8,8 +8,10 @@ shell copies them one to one. Conventions (MAVLink common.xml field docs):
   ``QuaternionBase.euler``. Used only while no ATTITUDE arrived within ``prefer_window_s``
   (the two carry the same estimate; publishing both would double the stream).
 - GLOBAL_POSITION_INT (#33): alt mm AMSL, relative_alt mm above home, vz cm/s positive DOWN
-  -> vertical_speed_mps = -vz / 100. It yields samples only while no ALTITUDE is fresh (PX4
-  sends both; one altitude stream, not two interleaved), and always supplies vertical speed.
+  -> vertical_speed_mps = -vz / 100. It yields no altitude sample when an ALTITUDE arrived since
+  the previous GLOBAL_POSITION_INT (PX4 sends both; one stream at the faster rate, not two
+  interleaved), and always supplies vertical speed. Heights above ground merged from an older
+  ALTITUDE (terrain, bottom clearance) move with the change of relative altitude since it.
 - ALTITUDE (#141): metres; altitude_terrain < -1000 means unknown; bottom_clearance NaN (or < 0)
   unknown -> NaN.
 - VFR_HUD (#74): alt m AMSL, climb m/s positive UP; a fallback for vertical speed and AMSL
@@ -273,17 +275,17 @@ class MavlinkConverter:
         hud = self._fresh(self._hud, now_s)
         return float(hud.climb) if hud is not None else NAN
 
-    def _terrain_m(self, alt: Any, relative_m: float, now_s: float) -> float:
+    def _terrain_m(self, alt: Any, relative_m: float, shift_m: float, now_s: float) -> float:
         if alt is not None and math.isfinite(alt.altitude_terrain) and alt.altitude_terrain >= ALTITUDE_UNKNOWN_BELOW_M:
-            return float(alt.altitude_terrain)
+            return float(alt.altitude_terrain) + shift_m
         offset_m = self._fresh(self._terrain, now_s)  # home terrain - terrain under the vehicle
         return NAN if offset_m is None else relative_m + offset_m
 
     @staticmethod
-    def _clearance_m(alt: Any) -> float:
+    def _clearance_m(alt: Any, shift_m: float) -> float:
         if alt is None or not math.isfinite(alt.bottom_clearance) or alt.bottom_clearance < 0:
             return NAN
-        return float(alt.bottom_clearance)
+        return max(0.0, float(alt.bottom_clearance) + shift_m)
 
     @staticmethod
     def _finite_or_nan(x: Any) -> float:
@@ -317,14 +319,16 @@ class MavlinkConverter:
             amsl, relative = gpi.alt / 1000.0, gpi.relative_alt / 1000.0
         else:
             amsl, relative = float(hud.alt), NAN
+        # an older ALTITUDE's heights above ground move with the climb since it: + (relative - its relative)
+        shift_m = 0.0 if source == "ALTITUDE" or alt is None else relative - float(alt.altitude_relative)
         return AltitudeSample(
             time_boot_ms=time_boot_ms,
             altitude_monotonic_m=float(alt.altitude_monotonic) if alt is not None else NAN,
             altitude_amsl_m=amsl,
             altitude_local_m=float(alt.altitude_local) if alt is not None else NAN,
             altitude_relative_m=relative,
-            altitude_terrain_m=self._terrain_m(alt, relative, now_s),
-            bottom_clearance_m=self._clearance_m(alt),
+            altitude_terrain_m=self._terrain_m(alt, relative, shift_m, now_s),
+            bottom_clearance_m=self._clearance_m(alt, shift_m),
             vertical_speed_mps=self._vertical_speed(now_s),
             source=source,
         )
@@ -353,10 +357,11 @@ class MavlinkConverter:
         ]
 
     def _global_position_int(self, msg: Any, now_s: float) -> list[Sample]:
+        previous_s = self._gpi[0] if self._gpi is not None else -math.inf
         self._gpi = (now_s, msg)
         velocity = self._velocity(now_s, int(msg.time_boot_ms), "GLOBAL_POSITION_INT")
-        if self._fresh(self._alt, now_s) is not None:
-            return [velocity]  # ALTITUDE streams: it carries the altitude samples (with this vz merged in)
+        if self._fresh(self._alt, now_s) is not None and self._alt[0] >= previous_s:
+            return [velocity]  # ALTITUDE streams at least as often: it carries the altitude samples (with this vz)
         return [self._merged_altitude(now_s, int(msg.time_boot_ms), "GLOBAL_POSITION_INT"), velocity]
 
     def _altitude(self, msg: Any, now_s: float) -> list[Sample]:
