@@ -224,13 +224,21 @@ def test_extrapolated_temperature_runs_but_says_so(tmp_path, capsys):
 
 
 def test_a_short_stiff_member_that_sets_the_global_step_is_named(tmp_path, capsys):
-    """One step for the whole chain (no subcycling): a 1 cm extraction line drops it 3.4×, and the CLI says who."""
+    """One step for the whole chain (no subcycling): a 1 cm extraction line is joined in series to the canopy (and
+    the CLI says so); kept as a node of its own it drops the step 3.4×, and the CLI says who."""
     p = tmp_path / "short.yaml"
-    p.write_text("name: short\nvehicle: {kind: ground}\ntrain: {extraction_line: {length_m: 0.01}}\n"
-                 "numerics: {t_end_s: 0.1}\n")
+    text = "name: short\nvehicle: {kind: ground}\ntrain: {extraction_line: {length_m: 0.01}}\nnumerics: {t_end_s: 0.1"
+    p.write_text(text + "}\n")
+    rc, err = _run(["run", str(p), "--summary-json", str(tmp_path / "s.json")], capsys)
+    assert rc == 0, err
+    assert "train.extraction_line → train.canopy" in err and "joined in series" in err, err
+    assert "set the time step" not in err, err
+    assert json.loads((tmp_path / "s.json").read_text())["numerics"]["merged_members"] == {"extraction_line": "canopy"}
+    p.write_text(text + ", merge_short_members: false}\n")
     rc, err = _run(["run", str(p), "--summary-json", str(tmp_path / "s.json")], capsys)
     assert rc == 0, err
     assert "train.extraction_line" in err and "set the time step" in err and "no subcycling" in err, err
+    assert "joined in series" not in err, err
     rc, err = _run(["run", "ground_10kg_p20", "--summary-json", str(tmp_path / "s.json")], capsys)
     assert rc == 0 and "set the time step" not in err, err  # shipped train: bounds within 4 % of each other
 

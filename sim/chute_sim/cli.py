@@ -31,8 +31,8 @@ def _load(path: str):
 def _cmd_run(args: argparse.Namespace) -> int:
     from chute_sim.scenario import ScenarioError
     from chute_sim.convergence import unconverged_messages
-    from chute_sim.simulation import (convergence_check, load_kernels, rocket_temperature_note, run_cost_note,
-                                      run_scenario, step_limit_note)
+    from chute_sim.simulation import (convergence_check, load_kernels, merged_members_note, rocket_temperature_note,
+                                      run_cost_note, run_scenario, step_limit_note)
 
     try:
         sc = _load(args.scenario)
@@ -69,7 +69,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     summary["wall_time_s"] = wall
     summary["kernel_load_s"] = kernel_load_s
     summary["real_time_factor"] = summary["t_end_s"] / wall if wall > 0 else None
-    for note in (rocket_temperature_note(summary), step_limit_note(summary)):
+    for note in (rocket_temperature_note(summary), merged_members_note(summary), step_limit_note(summary)):
         if note:
             print(f"chute-sim: note: {sc.name}: {note}", file=sys.stderr)
     if args.check_convergence:

@@ -84,6 +84,28 @@ class ForceStrainCurve:
         return float(np.trapezoid(self.force(grid), grid))
 
 
+def series_curve(parts: list[tuple[float, ForceStrainCurve]]) -> ForceStrainCurve:
+    """Curve of parts joined end to end through massless joints: the force is the same in every part and the
+    elongations add, ``ε(F) = Σ_p l_p ε_p(F) / Σ_p l_p`` (seed 000 eq. 1 per part, tension-only).
+
+    ``parts``: (unstretched length in m, curve of the force the whole part carries). Every part's curve is
+    linear beyond its last point, so the result is exact at the union of the parts' break forces and on the
+    straight extension past the largest one.
+    """
+    if not parts or any(not (length > 0.0) for length, _ in parts):
+        raise ValueError("series_curve: need parts with positive lengths")
+    top = max(float(c.force_n[-1]) for _, c in parts)
+    forces = np.unique(np.concatenate([c.force_n[1:] for _, c in parts] + [[2.0 * top]]))
+    total = sum(length for length, _ in parts)
+    strain = np.array([sum(length * c.strain_at(f) for length, c in parts) / total for f in forces])
+    return ForceStrainCurve(strain, forces, source="series of " + ", ".join(c.source or "curve" for _, c in parts))
+
+
+def linear_curve(ea_n: float) -> ForceStrainCurve:
+    """``F = EA ε`` as a two-point curve (extended linearly beyond ε = 1)."""
+    return ForceStrainCurve(np.array([0.0, 1.0]), np.array([0.0, float(ea_n)]), source=f"EA {ea_n:g} N")
+
+
 def seed000_suspension_line_curve() -> ForceStrainCurve:
     """Reconstructed force–strain curve of the 2–200 polyethylene suspension line (seed 000 Fig. 6).
 

@@ -112,6 +112,10 @@ SCHEMA: dict[str, dict[str, Field]] = {
         "include_damping": F("bool", default=True, source="physics", doc="strain-rate damping in members"),
         "bulk_viscosity": F("float", "", 0, 1, 0.06, "ABAQUS/Explicit default linear bulk viscosity b1 = 0.06 "
                             "(seed 000 used ABAQUS)", "fraction of critical damping in each element's highest mode"),
+        "merge_short_members": F("bool", default=True, source="issue 3: short stiff members must not force tiny "
+                                 "steps everywhere", doc="a one-element member whose own stability bound is below "
+                                 "half every other element's is joined in series to its neighbour's end element "
+                                 "(massless joint; `chute_sim.member_elements`)"),
         "payout_velocity_eps_mps": F("float", "m/s", 1e-4, 5, 0.05, ASSUMED + ": Coulomb regularisation",
                                      "pay-out resistance ramps from 0 to F_re over this pay-out speed"),
     },

@@ -158,7 +158,8 @@ class Simulation:
         self.train = tr.Train(scenario.members, head_mass_kg=self.device.mass_kg,
                               anchor_mass_kg=0.0 if self.ground else veh["mass_kg"], anchor_pinned=self.ground,
                               element_length_scale=num["element_length_scale"],
-                              include_damping=num["include_damping"])
+                              include_damping=num["include_damping"],
+                              merge_short_members=num["merge_short_members"])
         t = self.train
         bulk = num["bulk_viscosity"] if num["include_damping"] else 0.0
         self.dt_s, self.numerics_info = t.stable_time_step(num["cfl_safety"], self.device.burnout_mass_kg, bulk)
@@ -583,7 +584,20 @@ def step_limit_note(summary: dict[str, Any], ratio: float = 0.5) -> str | None:
     who = " / ".join(f"train.{m}" for m in at_min)
     return (f"{who} set the time step: stability bound {1e6 * dt0:.1f} µs, {dt1 / dt0:.1f}× below train.{m1}'s; "
             f"the whole train steps at {1e6 * num.get('dt_s', dt0):.1f} µs (one step, no subcycling): a longer or "
-            "softer short member, or a longer element_length_m, lifts it")
+            "softer short member, or a longer element_length_m, lifts it (a one-element member this short is "
+            "joined to its neighbour unless numerics.merge_short_members is false)")
+
+
+def merged_members_note(summary: dict[str, Any]) -> str | None:
+    """What a run with a member joined in series to its neighbour (:mod:`chute_sim.member_elements`) should say;
+    ``None`` when none was."""
+    merged = (summary.get("numerics") or {}).get("merged_members") or {}
+    if not merged:
+        return None
+    pairs = ", ".join(f"train.{a} → train.{b}" for a, b in merged.items())
+    return (f"{pairs}: one element too short for its own stability bound, joined in series to the neighbour's end "
+            "element (massless joint, quasi-static link); its peak is that element's tension "
+            "(numerics.merge_short_members: false keeps it a node of its own, at a far smaller step)")
 
 
 #: Wall time per element-step of the chain kernel with history (s): ground_10kg_p20, 79 elements × 32 805 steps in

@@ -36,10 +36,14 @@ Integrator: symplectic Euler (explicit, deterministic), one fixed step for the r
 node i's row of ``M^-1/2 K M^-1/2`` (the element-by-element CFL bound — for an element
 inside a uniform line it reduces to ``l0 / sqrt(EA/m′)``) and ``ζ_i`` the same bound for
 damping. Each member has its own element length, so a short stiff belt gets one or a
-few long elements instead of forcing a tiny step on the whole train. It is still ONE step for
-the whole chain (no subcycling): a member shorter than the element its own bound needs (a
-1 cm link of belt) sets it for everything; ``critical_dt_by_member_s`` in the run's numerics
-shows which member limits it, and ``chute-sim run`` says so when one member holds the step
+few long elements instead of forcing a tiny step on the whole train. A member shorter than the
+element its own bound needs (a 1 cm link of belt: 17.9 µs against the canopy's 61 µs) is joined
+in series to its neighbour's end element through a massless joint
+(:mod:`chute_sim.member_elements`, ``numerics.merge_short_members``; its wave crosses it in less
+than a step, so it is quasi-static at the resolved time scales), and the step stays that of the
+rest of the train. It is still ONE step for the whole chain (no subcycling):
+``critical_dt_by_member_s`` in the run's numerics shows which member limits it, ``merged_members``
+which members were joined, and ``chute-sim run`` says so when one member still holds the step
 well below the others (:func:`chute_sim.simulation.step_limit_note`).
 
 Extension points (keep the chain ONE model):
@@ -63,6 +67,7 @@ from typing import Protocol
 
 import numpy as np
 
+from chute_sim.member_elements import canopy_element_masses, member_elements, merge_short_member_blocks  # noqa: F401
 from chute_sim.scenario import MemberSpec
 
 try:  # numba is the fast path; the kernel is plain Python/numpy otherwise (slow, same results)
@@ -683,83 +688,52 @@ class NoCanopyAero:
                     x_m=x, z_m=z, vx_mps=vx, vz_mps=vz)
 
 
-def canopy_element_masses(spec: MemberSpec, edges_m: np.ndarray) -> np.ndarray:
-    """Mass of each canopy element from the relative density table and the folds' half-sine bumps.
-
-    Base density ∝ the table (default ∝ gore width); each fold concentrates ``mass_fraction`` of
-    the canopy mass in a half-sine bump of ``width_m`` centred at ``position_fraction`` (the
-    spikes of seed 001, used here for seed 000's three folds). Total = canopy mass.
-    """
-    length = spec.length_m
-    total = spec.total_mass_kg
-    folds = spec.folds or []
-    fine = np.linspace(0.0, length, max(2000, 40 * len(edges_m)))
-    table = np.asarray(spec.mass_distribution or [[0.0, 1.0], [1.0, 1.0]], dtype=float)
-    base = np.interp(fine / length, table[:, 0], table[:, 1])
-    base_mass = total * (1.0 - sum(f["mass_fraction"] for f in folds))
-    dens = base * base_mass / np.trapezoid(base, fine)
-    for f in folds:
-        width = min(f["width_m"], length)
-        s0 = np.clip(f["position_fraction"] * length - width / 2, 0.0, length - width)
-        inside = (fine >= s0) & (fine <= s0 + width)
-        bump = np.where(inside, np.sin(np.pi * (fine - s0) / width), 0.0)
-        dens = dens + f["mass_fraction"] * total * bump / np.trapezoid(bump, fine)
-    cum = np.concatenate([[0.0], np.cumsum(0.5 * (dens[1:] + dens[:-1]) * np.diff(fine))])
-    cum *= total / cum[-1]
-    return np.diff(np.interp(edges_m, fine, cum))
-
-
 class Train:
     """Node/element arrays of the chain and the kernel state (see module docstring)."""
 
     def __init__(self, members: list[MemberSpec], *, head_mass_kg: float, anchor_mass_kg: float,
-                 anchor_pinned: bool, element_length_scale: float = 1.0, include_damping: bool = True):
+                 anchor_pinned: bool, element_length_scale: float = 1.0, include_damping: bool = True,
+                 merge_short_members: bool = True):
         self.members = members
+        blocks = [member_elements(spec, element_length_scale, include_damping) for spec in members]
+        #: short member → the member it is joined to in series (massless joint, :func:`merge_short_members`)
+        self.merged_members: dict[str, str] = {}
+        if merge_short_members:
+            blocks, self.merged_members = merge_short_member_blocks(
+                blocks, head_mass_kg, np.inf if anchor_pinned else anchor_mass_kg)
         self.member_names: list[str] = []
         l0s, eas, cds, masses, fres, nls, cstarts, clens, drags, frics = [], [], [], [], [], [], [], [], [], []
         self.curve_s: list[float] = [0.0, 1.0]
         self.curve_f: list[float] = [0.0, 1.0]
         self._slices: dict[str, slice] = {}
         self.max_tangent_ea: list[float] = []
-        for spec in members:
-            n_el = max(1, int(round(spec.length_m / (spec.element_length_m * element_length_scale))))
-            edges = np.linspace(0.0, spec.length_m, n_el + 1)
-            if spec.name == "canopy" or spec.mass_kg is not None:
-                if spec.mass_kg is None and spec.linear_density_kg_m is None:
-                    raise ValueError(f"train.{spec.name}: needs mass_kg or linear_density_kg_m")
-                me = canopy_element_masses(spec, edges)
-                empty = np.flatnonzero(~(np.isfinite(me) & (me > 0.0)))
-                if empty.size:  # a massless node has no finite acceleration (and no CFL bound)
-                    raise ValueError(f"train.{spec.name}.mass_distribution: elements {empty[0]}..{empty[-1]} "
-                                     f"({edges[empty[0]]:.2f}–{edges[empty[-1] + 1]:.2f} m from the apex) get no mass; "
-                                     "expected a relative density > 0 along the whole canopy")
-            else:
-                me = np.full(n_el, spec.linear_density_kg_m * spec.n_lines * spec.length_m / n_el)
-            curve = spec.curve()
-            start = len(self.member_names)
-            self._slices[spec.name] = slice(start, start + n_el)
-            for e in range(n_el):
-                self.member_names.append(spec.name)
-                l0s.append(spec.length_m / n_el)
-                masses.append(me[e])
-                fres.append(spec.payout_resistance_n)
-                nls.append(spec.n_lines)
-                cds.append(spec.damping_ns * spec.n_lines if include_damping else 0.0)
-                drags.append(spec.drag_area_per_length_m2_m * spec.length_m / n_el)
-                frics.append(spec.friction_area_per_length_m2_m * spec.length_m / n_el)
+        for b in blocks:
+            start = len(self.member_names) - (1 if b.shares_first else 0)
+            self._slices[b.name] = slice(start, start + len(b.l0_m))
+            for e in range(len(b.l0_m)):
+                if e == 0 and b.shares_first:
+                    continue  # the series element is already in (listed under the short member's name)
+                self.member_names.append(b.element_names[e])
+                l0s.append(b.l0_m[e])
+                masses.append(b.mass_kg[e])
+                fres.append(b.payout_resistance_n[e])
+                nls.append(b.n_lines[e])
+                cds.append(b.damping_ns[e])
+                drags.append(b.drag_area_m2[e])
+                frics.append(b.friction_area_m2[e])
+                curve = b.curves[e]
                 if curve is not None:
                     cstarts.append(len(self.curve_s))
                     clens.append(len(curve.strain))
-                    eas.append(spec.n_lines * curve.secant_ea_n(0.0))
-                    self.max_tangent_ea.append(spec.n_lines * curve.max_tangent_ea_n())
+                    eas.append(b.n_lines[e] * curve.secant_ea_n(0.0))
+                    self.max_tangent_ea.append(b.n_lines[e] * curve.max_tangent_ea_n())
+                    self.curve_s.extend(curve.strain.tolist())
+                    self.curve_f.extend(curve.force_n.tolist())
                 else:
                     cstarts.append(0)
                     clens.append(0)
-                    eas.append(spec.ea_n * spec.n_lines)
-                    self.max_tangent_ea.append(spec.ea_n * spec.n_lines)
-            if curve is not None:
-                self.curve_s.extend(curve.strain.tolist())
-                self.curve_f.extend(curve.force_n.tolist())
+                    eas.append(b.ea_n[e] * b.n_lines[e])
+                    self.max_tangent_ea.append(b.ea_n[e] * b.n_lines[e])
         ne = len(l0s)
         n = ne + 1
         self.n_nodes = n
@@ -893,7 +867,7 @@ class Train:
         dt = safety * float(dt_nodes.min())
         return dt, {"dt_s": dt, "cfl_safety": safety, "limiting_member": self.member_names[e_lim],
                     "limiting_node": i_min, "critical_dt_by_member_s": per_member,
-                    "n_elements": n - 1, "n_nodes": n}
+                    "n_elements": n - 1, "n_nodes": n, "merged_members": dict(self.merged_members)}
 
     def set_member_drag(self, name: str, drag_area_per_length_m2_m: float) -> None:
         """Change a member's cross-flow drag (C_D·d per metre); e.g. a canopy-aero plug-in zeroes the canopy's
@@ -926,6 +900,8 @@ class Train:
     def member_tensions(self, values: np.ndarray | None = None) -> dict[str, float]:
         """:meth:`member_tension` of every member in one reduction (the history calls it at every sample)."""
         v = self.elems[:, ET] if values is None else values
+        if self.merged_members:  # ranges overlap at a series element: one reduction per member
+            return {name: float(v[sl].max()) for name, sl in self._slices.items()}
         return dict(zip(self._slices, np.maximum.reduceat(v, self._member_starts).tolist()))
 
     def strain_energy_j(self) -> float:

@@ -1,0 +1,136 @@
+"""Short stiff members joined in series to a neighbour (issue 3: "per element, so short stiff members do not force
+tiny steps everywhere"; chute_sim.member_elements)."""
+
+import copy
+import functools
+
+import numpy as np
+import pytest
+
+from chute_sim import validation
+from chute_sim.materials import ForceStrainCurve, linear_curve, seed000_suspension_line_curve, series_curve
+from chute_sim.member_elements import merge_short_member_blocks, member_elements
+from chute_sim.scenario import builtin_scenario_path, load_scenario, scenario_from_dict
+from chute_sim.simulation import Simulation, run_scenario
+
+KEYS = ("extraction_line", "canopy", "suspension_line_each", "sling", "vehicle_attachment")
+
+
+def test_series_of_linear_parts_has_the_series_stiffness():
+    # 1/k = Σ l_p / EA_p: 0.01 m of 4e5 N belt + 0.25 m of 2e4 N cloth
+    c = series_curve([(0.01, linear_curve(4.0e5)), (0.25, linear_curve(2.0e4))])
+    ea = 0.26 / (0.01 / 4.0e5 + 0.25 / 2.0e4)
+    for f in (10.0, 1.0e4, 1.0e6):  # inside the table and on its straight extension
+        assert c.strain_at(f) == pytest.approx(f / ea, rel=1e-12)
+
+
+def test_series_with_a_curve_adds_the_elongations_at_every_force():
+    line = seed000_suspension_line_curve()
+    parts = [(0.5, ForceStrainCurve(line.strain, 40 * line.force_n)), (0.01, linear_curve(4.0e5))]
+    c = series_curve(parts)
+    for f in (1.0, 180.0, 300.0, 5.0e4, 1.0e5, 3.0e5):
+        want = (0.5 * parts[0][1].strain_at(f) + 0.01 * f / 4.0e5) / 0.51
+        assert c.strain_at(f) == pytest.approx(want, rel=1e-9), f"series strain at {f} N"
+
+
+def test_series_curve_refuses_a_zero_length_part():
+    with pytest.raises(ValueError, match="positive lengths"):
+        series_curve([(0.0, linear_curve(1.0))])
+
+
+def _raw(name, member=None, length_m=None, **numerics):
+    raw = copy.deepcopy(load_scenario(builtin_scenario_path(name)).to_dict())
+    if member:
+        raw["train"][member]["length_m"] = length_m
+    raw["numerics"].update(numerics)
+    return raw
+
+
+@functools.lru_cache(maxsize=None)
+def _run(name, member=None, length_m=None, **numerics):
+    s, _ = run_scenario(scenario_from_dict(_raw(name, member, length_m, **numerics)))
+    return s
+
+
+@functools.lru_cache(maxsize=None)
+def _run_always_joined(name, member, length_m, **numerics):
+    """As _run, with every one-element member joined whatever its bound (the fine reference of the joined model:
+    at 1/8 of the default elements the 1 cm link no longer falls below half the others' bound)."""
+    import chute_sim.train as tr
+
+    default = tr.merge_short_member_blocks
+    tr.merge_short_member_blocks = functools.partial(default, ratio=np.inf)
+    try:
+        return _run.__wrapped__(name, member, length_m, **numerics)
+    finally:
+        tr.merge_short_member_blocks = default
+
+
+def test_shipped_members_are_not_joined():
+    for name in validation.SEED000_SCENARIOS:
+        assert _run(name)["numerics"]["merged_members"] == {}, name
+
+
+def test_a_short_member_of_several_elements_is_never_joined():
+    sc = load_scenario(builtin_scenario_path("ground_10kg_p20"))
+    blocks = [member_elements(m) for m in sc.members]
+    out, merged = merge_short_member_blocks(blocks, 0.806, np.inf, ratio=10.0)  # every bound "short"
+    assert merged == {}, "only one-element members are joined (belt 2, canopy 44, lines 28, sling 5 elements)"
+    assert [b.l0_m for b in out] == [b.l0_m for b in blocks]
+
+
+@pytest.mark.parametrize("member, neighbour", [("extraction_line", "canopy"), ("sling", "suspension_lines")])
+def test_a_1_cm_link_no_longer_sets_the_step(member, neighbour):
+    default = _run("ground_10kg_p20")
+    joined = _run("ground_10kg_p20", member, 0.01, t_end_s=0.85)
+    apart = _run("ground_10kg_p20", member, 0.01, t_end_s=0.85, merge_short_members=False)
+    assert joined["numerics"]["merged_members"] == {member: neighbour}
+    dt0, dt1, dt2 = (s["numerics"]["dt_s"] for s in (default, joined, apart))
+    assert dt1 >= 0.9 * dt0, f"1 cm {member} joined: step {dt1 * 1e6:.1f} µs vs {dt0 * 1e6:.1f} µs with the 1 m default"
+    assert dt2 < 0.5 * dt1, f"without the joint the link sets {dt2 * 1e6:.1f} µs (the case this exists for)"
+    assert joined["numerics"]["n_elements"] == apart["numerics"]["n_elements"] - 1
+    assert not joined["numerics"]["nan"] and joined["numerics"]["compression_count"] == 0
+
+
+# Reference: the joined model at 1/8 of the default element length. Measured (2026-12-12): the joined model's
+# 1 cm extraction-line peak is 23.5 / 23.1 / 19.7 / 19.9 / 20.2 kN at element length ×1 / ×0.5 / ×0.25 / ×0.125 /
+# ×0.0625; the unjoined chain, where a 4e5 N belt link on the canopy's light apex node is a spurious stiff mode,
+# gives 68.5 / 64.1 / 46.6 / 35.1 / 24.6 kN and reaches 19.7 kN only with 7.8 mm canopy elements (1937 elements,
+# 1.7 µs step): the two meet, so the fine joined run is a fair reference. 1 cm sling: joined 30.1 kN at ×1,
+# unjoined 66.7 kN, both 31.0–31.1 kN at ×0.25 / ×0.125.
+@pytest.mark.slow
+@pytest.mark.parametrize("member, tol", [("extraction_line", 0.20), ("sling", 0.05)])
+def test_joined_link_is_closer_to_the_fine_solution(member, tol):
+    ref = _run_always_joined("ground_10kg_p20", member, 0.01, t_end_s=0.85, element_length_scale=0.125)
+    joined = _run("ground_10kg_p20", member, 0.01, t_end_s=0.85)
+    apart = _run("ground_10kg_p20", member, 0.01, t_end_s=0.85, merge_short_members=False)
+    r, j, a = (s["peak_tension_n"][member] for s in (ref, joined, apart))
+    err_j, err_a = abs(j - r) / r, abs(a - r) / r
+    assert err_j <= tol, f"1 cm {member}: joined {j:.0f} N vs fine reference {r:.0f} N: {err_j:.1%} (tol {tol:.0%})"
+    assert err_j < 0.25 * err_a, f"joined error {err_j:.1%} should be far below the unjoined {err_a:.1%} ({a:.0f} N)"
+    for k in KEYS:  # the rest of the train is unaffected by how the link is modelled
+        assert joined["peak_tension_n"][k] == pytest.approx(ref["peak_tension_n"][k], rel=max(tol, 0.1)), k
+
+
+def test_joined_link_reports_its_tension_under_both_members():
+    s = Simulation(scenario_from_dict(_raw("ground_10kg_p20", "extraction_line", 0.01, t_end_s=0.85)))
+    s.fire()
+    s.advance_to(0.3)
+    t = s.train
+    e = t.member_slice("extraction_line")
+    c = t.member_slice("canopy")
+    assert (e.stop - e.start, c.start) == (1, e.start), "the series element is the belt's one and the canopy's first"
+    m = t.member_tensions()
+    assert m["extraction_line"] == pytest.approx(float(t.tensions()[e.start]))
+    assert m["canopy"] >= m["extraction_line"] - 1e-9
+    assert t.member_names[e.start] == "extraction_line"
+
+
+def test_joined_link_conserves_energy_without_damping():
+    """thrust work = ΔKE + ΔPE + strain + pay-out losses within 1 % (issue 3), with the series element's curve."""
+    raw = _raw("ground_10kg_p20", "extraction_line", 0.01, include_damping=False, include_drag=False,
+               ground_contact=False)
+    sim = Simulation(scenario_from_dict(raw))
+    assert sim.train.merged_members == {"extraction_line": "canopy"}
+    worst, t_s = validation.worst_energy_residual(sim, 2.0)
+    assert worst <= 0.01, f"energy residual {worst:.2%} of the thrust work at t = {t_s:.3f} s (tol 1 %)"
