@@ -171,3 +171,28 @@ def test_plant_sends_its_scenario_ratings_and_the_loads_node_margins_use_them(no
         assert plant.poll() is None and loads.poll() is None
     finally:
         h.close()
+
+
+def test_uav_load_factor_peak_is_since_fire_not_the_flight_before():
+    """A 3.8 g turn 7 s before fire, then a recovery peaking at 2.6 g (the plant's peak since fire, 0.45 s):
+    LineTensions said peak 3.8 g at +3.0 s "since fire" (the turn, timed from the first message). The peak and
+    its time are since fire, as the plant's and chute_sim's are."""
+    logic = LoadsLogic()
+    logic.on_uav(1.0, 100.0)
+    logic.on_uav(3.8, 103.0)
+    logic.set_fire_time(110.0)
+    logic.on_uav(3.9, 109.99)  # stamped before the fire, delivered after it
+    logic.on_uav(2.5, 110.5, 2.6, 0.45)
+    out, _ = logic.on_train(TrainSnapshot(110.5, (1.0, 2.0, 3.0, 4.0), MEMBERS))
+    assert (out.peak_uav_load_factor_g, out.peak_uav_load_factor_time_s) == (2.6, 0.45), (
+        f"peak {out.peak_uav_load_factor_g} g at {out.peak_uav_load_factor_time_s} s, expected 2.6 g at 0.45 s")
+    assert out.uav_load_factor_g == 2.5
+
+
+def test_uav_load_factor_peak_without_a_fire_event_is_the_plants():
+    """A replay of the plant's topics alone (no /recovery/fire): the plant's own peak since fire still counts."""
+    logic = LoadsLogic()
+    logic.on_uav(3.8, 103.0)  # before the plant fired: its peak is 0
+    logic.on_uav(12.0, 110.5, 15.0, 0.31)
+    out, _ = logic.on_train(TrainSnapshot(110.5, (1.0, 2.0, 3.0, 4.0), MEMBERS))
+    assert (out.peak_uav_load_factor_g, out.peak_uav_load_factor_time_s) == (15.0, 0.31)

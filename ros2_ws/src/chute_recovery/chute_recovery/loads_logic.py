@@ -222,14 +222,17 @@ class LoadsLogic:
 
     def on_uav(self, load_factor_g: float, stamp_s: float, peak_g: float = math.nan,
                peak_time_s: float = math.nan) -> None:
-        """UAV load factor (specific force / g) with peak hold (the plant's step-level peak if sent)."""
+        """UAV load factor (specific force / g) with peak hold since fire (the plant's step-level peak if sent);
+        samples before the fire (or while it is unknown) do not count for the peak, the plant's peak (since its
+        fire, 0 before) always does."""
         if not (math.isfinite(load_factor_g) and math.isfinite(stamp_s)):
             self._reject(f"uav: load_factor_g={load_factor_g!r} stamp={stamp_s!r} not finite")
             return
         if self._t0_s is None:
             self._t0_s = stamp_s
         self.uav_load_factor_g = load_factor_g
-        if load_factor_g > self.peak_uav_g:
+        since_fire = self.fire_time_s is not None and stamp_s >= self.fire_time_s
+        if since_fire and load_factor_g > self.peak_uav_g:
             self.peak_uav_g, self.peak_uav_time_s = load_factor_g, self._since_fire(stamp_s)
         if math.isfinite(peak_g) and peak_g > self.peak_uav_g:
             self.peak_uav_g, self.peak_uav_time_s = peak_g, peak_time_s
