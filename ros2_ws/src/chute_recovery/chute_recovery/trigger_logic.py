@@ -525,8 +525,9 @@ class TriggerLogic:
             self._reset_triggers()
             return self._decide(now_s, "command", command_result="disabled")
         if msg.action == CMD_ENABLE:
-            self.enabled = True
-            self._reset_triggers()
+            if not self.enabled:  # restart what ran while disabled; an ENABLE while enabled resets nothing
+                self.enabled = True
+                self._reset_triggers()
             return self._decide(now_s, "command", command_result="enabled")
         refusals = self._manual_refusals(now_s)
         if refusals:

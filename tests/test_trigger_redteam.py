@@ -1,0 +1,58 @@
+"""Red-team findings on the trigger state machine (trigger_logic): each test pins a defect found by
+adversarial input sequences, so it cannot come back."""
+
+from __future__ import annotations
+
+import pytest
+from test_trigger_logic import alt, att, first_fire, flying, stream
+from trigger_helpers import tl
+
+
+def cmd(t, action, source="gcs"):
+    return tl.CommandInput(t, action, source)
+
+
+def test_enable_while_enabled_does_not_restart_the_persistence():
+    """ENABLE reset every trigger's persistence even when the trigger was already enabled, so a GCS
+    repeating DO_PARACHUTE ENABLE every 0.25 s (a checklist button, a script, a retry after a lost ACK)
+    kept a 3 s loss of control from ever firing (persistence 0.3 s). ArduPilot's AP_Parachute::enabled()
+    resets no detection either. Only DISABLED -> enabled restarts it (samples taken while disabled)."""
+    logic = flying()
+    decisions = []
+    for k in range(1, 151):
+        t = round(0.02 * k, 9)
+        if k % 12 == 0:
+            decisions.append(logic.on_command(cmd(t - 0.001, tl.CMD_ENABLE), t - 0.001))
+        decisions.append(logic.on_attitude(att(t, roll=2.0), t))
+        decisions.append(logic.on_altitude(alt(t), t))
+    fire = first_fire(decisions)
+    assert fire is not None, "3 s of 115 deg roll with ENABLE repeated every 0.24 s never fired"
+    assert fire.now_s == pytest.approx(0.02 + 0.3), (
+        f"loss of control from 0.02 s, persistence 0.3 s: fired at {fire.now_s:.2f} s, expected 0.32 s")
+
+
+def test_enable_while_enabled_does_not_restart_data_loss():
+    """The same ENABLE restarted the data-loss clock (airborne_since = now), so ENABLE every 4 s
+    meant data_loss (5 s) never fired while the link stayed silent."""
+    logic = flying(h=1000.0)
+    fire = None
+    for k in range(1, 301):  # 15 s of silence from t = 0, ticks at 20 Hz
+        t = round(0.05 * k, 9)
+        if k % 80 == 0:
+            logic.on_command(cmd(t, tl.CMD_ENABLE), t)
+        d = logic.tick(t)
+        if d.fire is not None:
+            fire = d.fire
+            break
+    assert fire is not None and fire.reason == "data_loss", "silent link with ENABLE every 4 s never fired data_loss"
+    assert fire.stamp_s == pytest.approx(5.0, abs=0.051), f"data loss from 0 s: fired at {fire.stamp_s:.2f} s, expected 5.0"
+
+
+def test_enable_after_disable_still_restarts_the_persistence():
+    logic = flying()
+    stream(logic, 0.0, 0.2, make_att=lambda t: att(t, roll=2.0), make_alt=lambda t: alt(t))
+    logic.on_command(cmd(0.21, tl.CMD_DISABLE), 0.21)
+    stream(logic, 0.2, 1.0, make_att=lambda t: att(t, roll=2.0), make_alt=lambda t: alt(t))
+    logic.on_command(cmd(1.001, tl.CMD_ENABLE), 1.001)
+    ds = stream(logic, 1.0, 2.0, make_att=lambda t: att(t, roll=2.0), make_alt=lambda t: alt(t))
+    assert first_fire(ds).now_s == pytest.approx(1.02 + 0.3)
