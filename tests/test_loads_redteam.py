@@ -196,3 +196,16 @@ def test_uav_load_factor_peak_without_a_fire_event_is_the_plants():
     logic.on_uav(12.0, 110.5, 15.0, 0.31)
     out, _ = logic.on_train(TrainSnapshot(110.5, (1.0, 2.0, 3.0, 4.0), MEMBERS))
     assert (out.peak_uav_load_factor_g, out.peak_uav_load_factor_time_s) == (15.0, 0.31)
+
+
+def test_snapshot_with_an_absurd_line_count_is_rejected_not_expanded():
+    """TrainState.n_suspension_lines is a uint32 straight from the wire: 1 000 000 (a corrupt message) made the
+    monitor build and publish a million-entry suspension_line_tension_n (4 294 967 295 would be 32 GB: the node
+    killed by the OOM killer), and divided the lines' load by it (MS each +39 999). It must be rejected with the
+    reason, like the parameter (1..500)."""
+    logic = LoadsLogic()
+    out, ev = logic.on_train(TrainSnapshot(0.0, (1.0, 2.0, 80_000.0, 4.0), MEMBERS, n_suspension_lines=1_000_000))
+    assert out is None and ev == [], f"accepted: {len(out.suspension_line_tension_n)} line tensions"
+    assert "n_suspension_lines" in logic.rejection_reasons[-1]
+    out, _ = logic.on_train(TrainSnapshot(0.1, (1.0, 2.0, 80_000.0, 4.0), MEMBERS, n_suspension_lines=40))
+    assert len(out.suspension_line_tension_n) == 40

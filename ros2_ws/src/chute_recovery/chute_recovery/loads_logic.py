@@ -46,6 +46,7 @@ RATING_FIELDS = {"extraction_line": "extraction_line_rated_n", "canopy": "canopy
 BELT_STRENGTH_N = 19_860.0  # REFERENCE §1: 25-1000 aramid belt (extraction line and sling)
 LINE_STRENGTH_N = 2_000.0  # REFERENCE §1: 2-200 polyethylene suspension line, per line
 N_LINES = 40  # REFERENCE §1: 40 gores, one line per gore
+MAX_LINES = 500  # the scenario schema's bound on n_lines (chute_sim.scenario: 1..500)
 # Out-of-order snapshots are rejected; after this many in a row, consistent among themselves, the
 # last accepted stamp is taken as the corrupt one (a single far-future stamp must not lock the
 # monitor out for good): 3 = 60 ms of the plant's 50 Hz /plant/train.
@@ -86,8 +87,8 @@ class LoadsConfig:
             x = getattr(self, name)
             if x is not None and not (math.isfinite(x) and x > 0):
                 errors.append(f"{name}={x} must be > 0 or None")
-        if not isinstance(self.n_suspension_lines, int) or not 1 <= self.n_suspension_lines <= 500:
-            errors.append(f"n_suspension_lines={self.n_suspension_lines} must be an integer 1..500")
+        if not isinstance(self.n_suspension_lines, int) or not 1 <= self.n_suspension_lines <= MAX_LINES:
+            errors.append(f"n_suspension_lines={self.n_suspension_lines} must be an integer 1..{MAX_LINES}")
         unknown = sorted(set(self.explicit) - set(RATING_FIELDS.values()))
         if unknown:
             errors.append(f"explicit={unknown}: not rating fields ({sorted(set(RATING_FIELDS.values()))})")
@@ -308,7 +309,7 @@ class LoadsLogic:
 
     def _check_train(self, snap: TrainSnapshot) -> str | None:
         """Why a snapshot cannot be trusted (None if it can): stamp not finite, no elements, array
-        lengths that disagree, a tension or peak that is non-finite or negative (TrainState: tensions
+        lengths that disagree, a line count beyond ``MAX_LINES``, a tension or peak that is non-finite or negative (TrainState: tensions
         >= 0), a peak with no finite time (the plant sends -1 s before the first peak), or a stamp not
         after the last accepted one (out of order / repeated; ``RESYNC_AFTER`` such in a row, rising
         among themselves, re-synchronise). The peak arrays may be empty (not sent)."""
@@ -319,6 +320,8 @@ class LoadsLogic:
             return "no elements (element_tension_n empty)"
         if len(snap.element_member) != n:
             return f"{n} tensions but {len(snap.element_member)} member names"
+        if not 0 <= snap.n_suspension_lines <= MAX_LINES:
+            return f"n_suspension_lines={snap.n_suspension_lines} out of range 1..{MAX_LINES} (0 = not sent)"
         if any(not math.isfinite(x) or x < 0 for x in snap.element_tension_n):
             return "element_tension_n has non-finite or negative values"
         peaks, times = snap.element_peak_tension_n, snap.element_peak_time_s
