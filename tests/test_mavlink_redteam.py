@@ -206,3 +206,55 @@ def test_gpi_samples_carry_the_altitude_messages_clearance_moved_with_the_vehicl
                 "(ground 100 m above home; tolerance 0.01 m)")
             checked += 1
     assert checked > 100
+
+
+# ------------------------------------------------------------------------------ well-framed nonsense from the autopilot
+
+
+def test_valid_frames_with_random_payloads_from_the_autopilot_are_rejected_without_a_fire():
+    """The garbage fuzz of test_mavlink_link sends bad frames and other systems' frames; here every frame
+    has a good CRC and the autopilot's own ids (1/1) but a random payload (NaN/inf/huge floats, landed
+    states > 4, random armed bits, short MAVLink 2 payloads) over UDP loopback: the bridge thread keeps
+    running with no link error, the trigger logic behind it rejects and counts what it cannot trust,
+    and nothing fires (data_loss off: rejected data is, rightly, data loss)."""
+    import random
+    import socket
+    import struct
+    import time
+
+    from pymavlink.generator.mavcrc import x25crc
+    from test_mavlink_link import Bridge, free_port, settle
+
+    names = ("ATTITUDE", "ATTITUDE_QUATERNION", "GLOBAL_POSITION_INT", "ALTITUDE", "VFR_HUD", "TERRAIN_REPORT",
+             "HEARTBEAT", "EXTENDED_SYS_STATE", "HIGHRES_IMU", "COMMAND_ACK")
+    rng = random.Random(5)
+    port = free_port()
+    bridge = Bridge(port, tl.TriggerParams(data_loss_enable=False, envelope_floor_m=0.0, envelope_ceiling_m=20_000.0))
+    errors: list[str] = []
+    bridge.link.log = errors.append
+    tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    n = 5000
+    try:
+        for i in range(n):
+            msg_id = getattr(mavlink, "MAVLINK_MSG_ID_" + rng.choice(names))
+            cls = mavlink.mavlink_map[msg_id]
+            payload = bytes(rng.getrandbits(8) for _ in range(cls.unpacker.size))
+            if rng.random() < 0.3:  # MAVLink 2 trims trailing zeros; a short payload is legal
+                payload = payload[: rng.randint(1, len(payload))]
+            header = struct.pack("<BBBBBBBHB", 0xFD, len(payload), 0, 0, i % 256, 1, 1, msg_id & 0xFFFF, msg_id >> 16)
+            crc = x25crc(header[1:] + payload)
+            crc.accumulate(struct.pack("B", cls.crc_extra))
+            tx.sendto(header + payload + struct.pack("<H", crc.crc), ("127.0.0.1", port))
+            if i % 100 == 99:
+                time.sleep(0.01)
+        settle(lambda: bridge.link.reads)
+        logic = bridge.gateway.logic
+        assert bridge.bridge._thread.is_alive() and bridge.link.errors == 0, errors[-5:]
+        assert not [e for e in errors if "error" in e], errors[-5:]
+        assert bridge.core.converter.garbage.frames_ok >= 0.99 * n, bridge.core.converter.garbage.as_dict()
+        assert bridge.gateway.fires == [], bridge.gateway.fires
+        rejected = logic.rejected
+        assert rejected["attitude"] > 100 and rejected["altitude"] > 100 and rejected["status"] > 100, rejected
+    finally:
+        tx.close()
+        bridge.stop()
