@@ -18,8 +18,14 @@ from test_mavlink_tlog import TUMBLE, needs_logs  # noqa: E402
 DEG = math.pi / 180
 
 
-def _wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
+def _rotation(roll: float, pitch: float, yaw: float):
+    """Body->NED rotation matrix of ZYX Euler angles."""
+    import numpy as np
+
+    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw),
+                              math.sin(yaw))
+    return np.array([[cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy],
+                     [cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy], [-sp, sr * cp, cr * cp]])
 
 
 @needs_logs
@@ -28,7 +34,9 @@ def test_dataflash_text_log_rates_are_not_zeroed_by_shared_stamps():
     the body rates before spreading the stamps, so every second ATT of a pair had dt = 0 and got
     rates (0, 0, 0): during the tumble the rate magnitude read 218, 0, 169, 0, ... deg/s and the
     tumble trigger (every sample over 0.3 s above 200 deg/s) could never persist. Each derived rate
-    must be the difference quotient over the sample's own (spread) stamps."""
+    magnitude must be the rotation angle between successive attitudes over their (spread) stamps."""
+    import numpy as np
+
     samples = load_dataflash(TUMBLE)
     att = [(t, s) for t, s in samples if isinstance(s, AttitudeSample)]
     t0 = samples[0][0]
@@ -36,14 +44,12 @@ def test_dataflash_text_log_rates_are_not_zeroed_by_shared_stamps():
     for (ta, a), (tb, b) in zip(att, att[1:]):
         if not 91.0 < tb - t0 < 105.0:
             continue
-        dt = tb - ta
-        expected = (_wrap(b.roll_rad - a.roll_rad) / dt, (b.pitch_rad - a.pitch_rad) / dt,
-                    _wrap(b.yaw_rad - a.yaw_rad) / dt)
-        ours = (b.rollspeed_radps, b.pitchspeed_radps, b.yawspeed_radps)
-        for name, e, o in zip(("roll", "pitch", "yaw"), expected, ours):
-            assert o == pytest.approx(e, abs=1e-6), (
-                f"t={tb - t0:.2f} s {name} rate: ours {o / DEG:.1f} deg/s, difference quotient over the spread "
-                f"stamps {e / DEG:.1f} deg/s (tolerance 1e-6 rad/s)")
+        m = _rotation(a.roll_rad, a.pitch_rad, a.yaw_rad).T @ _rotation(b.roll_rad, b.pitch_rad, b.yaw_rad)
+        expected = math.acos(max(-1.0, min(1.0, (np.trace(m) - 1.0) / 2.0))) / (tb - ta)
+        ours = math.sqrt(b.rollspeed_radps ** 2 + b.pitchspeed_radps ** 2 + b.yawspeed_radps ** 2)
+        assert ours == pytest.approx(expected, rel=0.03, abs=0.01), (
+            f"t={tb - t0:.2f} s: |body rate| ours {ours / DEG:.1f} deg/s, rotation between the ATT samples over "
+            f"their spread stamps {expected / DEG:.1f} deg/s (tolerance 3 %)")
         checked += 1
     assert checked > 100, f"only {checked} ATT pairs in the tumble window"
 
@@ -258,3 +264,37 @@ def test_valid_frames_with_random_payloads_from_the_autopilot_are_rejected_witho
     finally:
         tx.close()
         bridge.stop()
+
+
+def test_dataflash_derived_rates_are_body_rates_not_euler_angle_rates(tmp_path):
+    """Without IMU the loader took (d roll/dt, d pitch/dt, d yaw/dt) as the body rates (p, q, r). Near
+    a steep pitch the Euler angles are ill-conditioned: a slow 0.5 rad/s (29 deg/s) yaw about the body
+    z axis at 85 deg pitch reads roll and yaw rates of 5.7 rad/s each, |rate| 464 deg/s > the 200 deg/s
+    tumble limit — a false tumble (the tumble log has pitch to 86 deg: 999 vs 121 deg/s there). The
+    Euler-angle rates must go through the ZYX kinematics: p = phi' - psi' sin(theta),
+    q = theta' cos(phi) + psi' sin(phi) cos(theta), r = -theta' sin(phi) + psi' cos(phi) cos(theta)."""
+    import numpy as np
+
+    r_radps, dt_s = 0.5, 0.1
+    rot = np.array([[math.cos(85 * DEG), 0, math.sin(85 * DEG)], [0, 1, 0], [-math.sin(85 * DEG), 0, math.cos(85 * DEG)]])
+    step = np.array([[math.cos(r_radps * dt_s), -math.sin(r_radps * dt_s), 0],
+                     [math.sin(r_radps * dt_s), math.cos(r_radps * dt_s), 0], [0, 0, 1]])  # body z rotation
+    lines = [_DF_HEADER, "FMT, 1, 17, ATT, cccccCC, RollIn,Roll,PitchIn,Pitch,YawIn,Yaw,NavYaw\n",
+             "MODE, STABILIZE, 352\n", "EV, 10\n"]
+    ms = 100_000_000
+    for _ in range(30):
+        ms += int(dt_s * 1000)
+        roll, pitch = math.atan2(rot[2, 1], rot[2, 2]), -math.asin(rot[2, 0])
+        yaw = math.atan2(rot[1, 0], rot[0, 0]) % (2 * math.pi)
+        lines.append(f"GPS, 3, {ms}, 1774, 9, 1.0, -39.49, 176.74, 300.00, 340.00, 0.0, 0.0, 0.0, {ms}\n")
+        lines.append(f"ATT, 0, {roll / DEG:.4f}, 0, {pitch / DEG:.4f}, 0, {yaw / DEG:.4f}, 0\n")
+        rot = rot @ step
+    path = tmp_path / "steep_pitch_yaw.log"
+    path.write_text("".join(lines))
+    att = [s for _, s in load_dataflash(path) if isinstance(s, AttitudeSample)][1:]
+    assert len(att) >= 25
+    for s in att:
+        rate = math.sqrt(s.rollspeed_radps ** 2 + s.pitchspeed_radps ** 2 + s.yawspeed_radps ** 2)
+        assert rate == pytest.approx(r_radps, rel=0.05), (
+            f"body rate at pitch {s.pitch_rad / DEG:.1f} deg: ours {rate / DEG:.1f} deg/s, true {r_radps / DEG:.1f} deg/s "
+            "(tolerance 5 %)")

@@ -2,8 +2,9 @@
 
 - ATT: Roll/Pitch/Yaw in degrees -> rad (yaw wrapped to (-pi, pi]). DataFlash ATT carries no
   body rates; they come from IMU GyrX/GyrY/GyrZ (rad/s) when the log has IMU, else from the
-  difference quotient of successive ATT angles (wrapped), p ~ d(roll)/dt, q ~ d(pitch)/dt,
-  r ~ d(yaw)/dt — exact for single-axis rotation, an estimate otherwise.
+  difference quotients of successive ATT angles (wrapped) through the ZYX Euler kinematics
+  (``_body_rates``) at the midpoint attitude — not the Euler-angle rates themselves, which blow up
+  near +-90 deg pitch (a slow yaw at 85 deg pitch would read as a tumble).
 - GPS: RelAlt m above home, Alt m AMSL, VZ m/s positive DOWN -> vertical_speed = -VZ.
 - CTUN: BarAlt m above home (baro), CRate/CRt cm/s positive UP — used between GPS fixes (GPS is
   5 Hz, CTUN 10 Hz) with the latest GPS vertical speed, or CRate when no GPS is fresh.
@@ -127,9 +128,17 @@ def load_dataflash(path: str | Path) -> list[tuple[float, Sample]]:
     return _difference_rates(spread_stamps(out), derive_rates)
 
 
+def _body_rates(roll: float, pitch: float, roll_dot: float, pitch_dot: float, yaw_dot: float) -> tuple[float, float, float]:
+    """Body rates (p, q, r) from ZYX Euler-angle rates (strapdown kinematics, e.g. Stevens & Lewis eq. 1.4-4):
+    p = phi' - psi' sin(theta), q = theta' cos(phi) + psi' sin(phi) cos(theta),
+    r = -theta' sin(phi) + psi' cos(phi) cos(theta)."""
+    sr, cr, sp, cp = math.sin(roll), math.cos(roll), math.sin(pitch), math.cos(pitch)
+    return roll_dot - yaw_dot * sp, pitch_dot * cr + yaw_dot * sr * cp, -pitch_dot * sr + yaw_dot * cr * cp
+
+
 def _difference_rates(samples: list[tuple[float, Sample]], ids: set[int]) -> list[tuple[float, Sample]]:
-    """Rates of the ATT samples in ``ids`` as difference quotients of successive ATT angles over their
-    (spread) stamps: p ~ d(roll)/dt, q ~ d(pitch)/dt, r ~ d(yaw)/dt, wrapped (module docstring); 0 for the first."""
+    """Rates of the ATT samples in ``ids`` from difference quotients of successive ATT angles over their
+    (spread) stamps (wrapped), turned into body rates at the midpoint attitude (module docstring); 0 for the first."""
     out: list[tuple[float, Sample]] = []
     prev: tuple[float, AttitudeSample] | None = None
     for t, s in samples:
@@ -137,9 +146,11 @@ def _difference_rates(samples: list[tuple[float, Sample]], ids: set[int]) -> lis
             if id(s) in ids:
                 if prev is not None and t > prev[0]:
                     dt, a = t - prev[0], prev[1]
-                    s = replace(s, rollspeed_radps=_wrap(s.roll_rad - a.roll_rad) / dt,
-                                pitchspeed_radps=(s.pitch_rad - a.pitch_rad) / dt,
-                                yawspeed_radps=_wrap(s.yaw_rad - a.yaw_rad) / dt)
+                    d_roll, d_pitch, d_yaw = _wrap(s.roll_rad - a.roll_rad), s.pitch_rad - a.pitch_rad, \
+                        _wrap(s.yaw_rad - a.yaw_rad)
+                    p, q, r = _body_rates(a.roll_rad + 0.5 * d_roll, a.pitch_rad + 0.5 * d_pitch,
+                                          d_roll / dt, d_pitch / dt, d_yaw / dt)
+                    s = replace(s, rollspeed_radps=p, pitchspeed_radps=q, yawspeed_radps=r)
             prev = (t, s)
         out.append((t, s))
     return out
