@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import time
 
 import pytest
 from bag_helpers import T0_NS, synthetic_bag
@@ -90,3 +91,38 @@ def test_recording_bring_up_waits_for_the_recorder_unless_told_otherwise(tmp_pat
     no_loads = select_nodes(["recorder"], ["loads"])
     assert recording_start_overrides(no_loads, [], None)[-1] == "plant.wait_for_subscriber_count:=1"
     assert recording_start_overrides(select_nodes(["recorder"], ["plant"]), [], None) == []
+
+
+def test_recorder_with_use_sim_time_discovers_topics_before_any_clock(nodes, ros_domain, tmp_path):
+    """``chute-recovery up --record --use-sim-time -p plant.pacing:=fast``: the recorder's topic discovery ran on
+    a ROS timer of the node clock, i.e. /clock, which the plant only starts once its subscribers are there: the
+    plant waited 30 s for the recorder, then ran its 9 s in 0.3 s, and the bag held 0 /plant/* messages. The
+    recorder must discover (and record) topics that appear while no /clock is published."""
+    import signal
+
+    from bag_helpers import RosHelper, wait_for_text
+    from rclpy.serialization import deserialize_message  # noqa: F401  (ROS environment present)
+
+    from chute_msgs.msg import UavState
+    from chute_recovery.bag.api import read_messages
+
+    bag = tmp_path / "b"
+    rec = nodes.start("recorder", "--all", "-o", str(bag), "--ros-args", "-p", "use_sim_time:=true")
+    nodes.wait_for_output(rec, "recording to")
+    ros = RosHelper("late_publisher")
+    try:
+        pub = ros.node.create_publisher(UavState, "/rt_probe", 10)
+        wait_for_text(lambda: nodes.output(rec), "subscribed /rt_probe", 10.0)
+        deadline = time.monotonic() + 5.0
+        while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        for i in range(5):
+            pub.publish(UavState(x_m=float(i)))
+            time.sleep(0.05)
+        time.sleep(1.0)
+    finally:
+        ros.close()
+    rec.send_signal(signal.SIGINT)
+    rec.wait(20)
+    got = [m.msg.x_m for m in read_messages(bag, topics=["/rt_probe"])]
+    assert got == [0.0, 1.0, 2.0, 3.0, 4.0], got

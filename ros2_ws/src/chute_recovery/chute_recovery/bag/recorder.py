@@ -1,6 +1,6 @@
 """The recorder: generic raw subscriptions -> ``BagWriter`` (like ``ros2 bag record``).
 
-Topics are discovered every ``discovery_period_s`` (all topics, a list and/or a regex, minus an
+Topics are discovered every ``discovery_period_s`` of wall time, also with ``use_sim_time`` (all topics, a list and/or a regex, minus an
 exclude regex; hidden topics only on request). A topic is subscribed once it has a publisher:
 its offered QoS profiles (``get_publishers_info_by_topic``) go into the channel metadata and
 decide the request (rosbag2 ``adapt_request_to_offers``: reliable / transient-local only if
@@ -20,6 +20,7 @@ import re
 from collections.abc import Iterable
 from typing import Any
 
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.subscription import Subscription
 
@@ -71,8 +72,11 @@ class Recorder:
         self.rejected: set[str] = set()
         self._clock = node.get_clock()
         self.discover()
-        self._discovery_timer = node.create_timer(discovery_period_s, self.discover)
-        self._flush_timer = node.create_timer(min(0.25, writer.flush_period_s), writer.maybe_flush)
+        # wall-clock (steady) timers: with use_sim_time a node-clock timer waits for /clock, which a plant holding
+        # its start until the recorder subscribes never sends (the recording would miss the whole run)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._discovery_timer = node.create_timer(discovery_period_s, self.discover, clock=steady)
+        self._flush_timer = node.create_timer(min(0.25, writer.flush_period_s), writer.maybe_flush, clock=steady)
 
     def wanted(self, topic: str) -> bool:
         """Does the selection (list / regex / all, minus exclude and hidden) take ``topic``?"""
