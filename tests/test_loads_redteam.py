@@ -209,3 +209,12 @@ def test_snapshot_with_an_absurd_line_count_is_rejected_not_expanded():
     assert "n_suspension_lines" in logic.rejection_reasons[-1]
     out, _ = logic.on_train(TrainSnapshot(0.1, (1.0, 2.0, 80_000.0, 4.0), MEMBERS, n_suspension_lines=40))
     assert len(out.suspension_line_tension_n) == 40
+
+
+@pytest.mark.ros
+def test_recovery_command_with_no_subscriber_fails_instead_of_reporting_sent(nodes):
+    """``recovery_command release`` with no trigger listening printed 'sent 1 x release' and exited 0 (a warning
+    on stderr only): a script or operator took a RELEASE that reached no one for a sent one. It must exit 1."""
+    run = nodes.run("recovery_command", "release", "--wait-subscribers", "0.5", "--topic", "/rt_nobody", timeout=30)
+    assert run.returncode == 1, (run.returncode, run.stdout, run.stderr)
+    assert "sent" not in run.stdout and "reached no subscriber" in run.stderr, (run.stdout, run.stderr)

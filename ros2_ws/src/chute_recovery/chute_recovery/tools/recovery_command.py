@@ -1,6 +1,7 @@
 """``recovery_command``: send a MAV_CMD_DO_PARACHUTE-style command on ``/recovery/command``.
 
-Example: ``ros2 run chute_recovery recovery_command release --source operator``. When the suite
+Example: ``ros2 run chute_recovery recovery_command release --source operator``. Exits 1 without
+sending when no subscriber (trigger) is matched within ``--wait-subscribers`` seconds. When the suite
 runs on sim time (``/clock``), add ``--ros-args -p use_sim_time:=true`` so the command is stamped
 with the suite's clock.
 """
@@ -42,8 +43,10 @@ def main(argv: list[str] | None = None) -> int:
         deadline = time.monotonic() + args.wait_subscribers
         while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
             spin_once_or_shutdown(executor, 0.05)
-        if pub.get_subscription_count() == 0:
-            print(f"recovery_command: no subscriber on {args.topic} after {args.wait_subscribers} s", file=sys.stderr)
+        if pub.get_subscription_count() == 0:  # a volatile reliable message with no reader is lost: not "sent"
+            print(f"recovery_command: {args.action} NOT sent: it reached no subscriber on {args.topic} "
+                  f"within {args.wait_subscribers} s (is the trigger running, on this ROS_DOMAIN_ID?)", file=sys.stderr)
+            return 1
         # with `--ros-args -p use_sim_time:=true` the stamp is /clock time: wait for the first /clock
         # (a trigger on sim time refuses a command stamped with wall time as too old or in the future)
         while node.get_clock().now().nanoseconds == 0 and time.monotonic() < deadline + 5.0:
