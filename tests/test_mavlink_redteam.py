@@ -298,3 +298,22 @@ def test_dataflash_derived_rates_are_body_rates_not_euler_angle_rates(tmp_path):
         assert rate == pytest.approx(r_radps, rel=0.05), (
             f"body rate at pitch {s.pitch_rad / DEG:.1f} deg: ours {rate / DEG:.1f} deg/s, true {r_radps / DEG:.1f} deg/s "
             "(tolerance 5 %)")
+
+
+def test_altitude_terrain_minus_1000_is_unknown_not_a_height():
+    """MAVLink: altitude_terrain 'values smaller than -1000 should be interpreted as unknown'; senders
+    in the wild fill exactly -1000 (with bottom_clearance -1) for 'no terrain'. The converter took
+    -1000 as a height above terrain, and terrain outranks relative_home in the trigger: every sample
+    read 1000 m *below* the floor — the trigger could never fire. A height of -1000 m above terrain is
+    never real: -1000 and below are unknown."""
+    enc = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    conv = MavlinkConverter()
+    _feed(conv, enc.vfr_hud_encode(30.0, 30.0, 0, 50, 1400.0, -2.0), 10.0)  # a vertical speed to merge
+    [s] = _feed(conv, enc.altitude_encode(10_000_000, 1400.0, 1400.0, 1000.0, 1000.0, -1000.0, -1.0), 10.02)
+    assert math.isnan(s.altitude_terrain_m) and math.isnan(s.bottom_clearance_m), (
+        f"altitude_terrain -1000, bottom_clearance -1: ours terrain {s.altitude_terrain_m}, clearance "
+        f"{s.bottom_clearance_m}; expected both NaN (unknown)")
+    logic = tl.TriggerLogic()
+    logic.on_status(tl.StatusInput(10.0, armed=True, landed_state=2), 10.02)
+    d = logic.on_altitude(tl.input_from(tl.AltitudeInput, s, 10.02), 10.02)
+    assert d.status.height_source == "relative_home" and d.status.height_agl_m == pytest.approx(1000.0), d.status

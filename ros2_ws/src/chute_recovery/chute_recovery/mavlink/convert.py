@@ -12,8 +12,8 @@ shell copies them one to one. Conventions (MAVLink common.xml field docs):
   the previous GLOBAL_POSITION_INT (PX4 sends both; one stream at the faster rate, not two
   interleaved), and always supplies vertical speed. Heights above ground merged from an older
   ALTITUDE (terrain, bottom clearance) move with the change of relative altitude since it.
-- ALTITUDE (#141): metres; altitude_terrain < -1000 means unknown; bottom_clearance NaN (or < 0)
-  unknown -> NaN.
+- ALTITUDE (#141): metres; altitude_terrain <= -1000 means unknown (the spec says < -1000; exactly
+  -1000 is what senders fill in); bottom_clearance NaN (or < 0) unknown -> NaN.
 - VFR_HUD (#74): alt m AMSL, climb m/s positive UP; a fallback for vertical speed and AMSL
   when neither #33 nor #141 is fresh.
 - Velocity (chute_msgs/Velocity): every GLOBAL_POSITION_INT gives north/east/up = vx/100,
@@ -50,7 +50,9 @@ from chute_recovery.mavlink.health import GarbageCounters, LinkHealth
 
 NAN = float("nan")
 G0_MPS2 = 9.80665  # standard gravity (ISO 80000-3)
-ALTITUDE_UNKNOWN_BELOW_M = -1000.0  # MAVLink ALTITUDE.altitude_terrain: "< -1000 unknown"
+# MAVLink ALTITUDE.altitude_terrain: "< -1000 unknown"; senders fill exactly -1000 for unknown too, and
+# 1 km below the terrain is never a real height: <= -1000 is unknown
+ALTITUDE_UNKNOWN_BELOW_M = -1000.0
 # A receive-time freshness for merging fields of different messages into one altitude sample:
 # ArduPilot and PX4 stream each at >= 1 Hz by default, so 1.5 s tolerates one lost message.
 FIELD_FRESH_S = 1.5
@@ -276,7 +278,7 @@ class MavlinkConverter:
         return float(hud.climb) if hud is not None else NAN
 
     def _terrain_m(self, alt: Any, relative_m: float, shift_m: float, now_s: float) -> float:
-        if alt is not None and math.isfinite(alt.altitude_terrain) and alt.altitude_terrain >= ALTITUDE_UNKNOWN_BELOW_M:
+        if alt is not None and math.isfinite(alt.altitude_terrain) and alt.altitude_terrain > ALTITUDE_UNKNOWN_BELOW_M:
             return float(alt.altitude_terrain) + shift_m
         offset_m = self._fresh(self._terrain, now_s)  # home terrain - terrain under the vehicle
         return NAN if offset_m is None else relative_m + offset_m
