@@ -134,6 +134,11 @@ class PlantNode(Node):
         self.pacer = Pacer(tick / rate if rate > 0 else tick, realtime=rate > 0)
         self.every = {k: every_n_ticks(self.p[k], tick) for k in
                       ("uav_rate_hz", "status_rate_hz", "state_rate_hz", "diagnostics_rate_hz")}
+        for k, n in self.every.items():  # a rate is a whole number of ticks: say when the request is not held
+            actual_hz = 1.0 / (n * tick)
+            if abs(actual_hz - self.p[k]) > 0.01 * self.p[k]:
+                self.get_logger().warning(f"parameter {k}={self.p[k]:g}: with tick_s={tick:g} it publishes every "
+                                          f"{n} tick(s), at {actual_hz:g} Hz")
         self.step_errors = 0
         self.published: dict[str, int] = {}
         self._publish_ratings()
