@@ -26,7 +26,8 @@ from chute_recovery.qos import LATCHED, RELIABLE
 pytestmark = [pytest.mark.ros]
 
 BAGS = ROOT / "bags"
-INPUT_TOPICS = ["/uav/attitude", "/uav/altitude", "/uav/status", "/plant/train", "/plant/canopy", "/plant/uav"]
+INPUT_TOPICS = ["/uav/attitude", "/uav/altitude", "/uav/status", "/plant/ratings", "/plant/train", "/plant/canopy",
+                "/plant/uav"]  # /plant/ratings: in bags recorded since the plant sends it
 ATTITUDE_PERIOD_S = 0.02  # the plant publishes /uav/attitude at 50 Hz
 EXPECTED = {  # bag: (fires, reason) — what each bag shows (bags/README.md)
     "fire_300m": (True, ("tumble", "loss_of_control")),
