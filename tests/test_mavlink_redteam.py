@@ -317,3 +317,49 @@ def test_altitude_terrain_minus_1000_is_unknown_not_a_height():
     logic.on_status(tl.StatusInput(10.0, armed=True, landed_state=2), 10.02)
     d = logic.on_altitude(tl.input_from(tl.AltitudeInput, s, 10.02), 10.02)
     assert d.status.height_source == "relative_home" and d.status.height_agl_m == pytest.approx(1000.0), d.status
+
+
+# ------------------------------------------------------------------------------ engine stop after a data-loss fire
+
+
+def test_engine_stop_is_sent_again_when_the_link_comes_back_after_a_fire():
+    """A data_loss fire happens *because* the link is silent: the engine-stop sequence (3 tries x 0.5 s
+    per command) ran into the dead link and ended 'exhausted' after 3 s, and when the link came back
+    nothing told the autopilot to stop the engine — the propeller kept running under the canopy.
+    A link that comes back after a fire whose engine stop was not accepted restarts the sequence."""
+    from chute_recovery.mavlink.commands import FireSnapshot
+    from chute_recovery.mavlink.link import BridgeConfig, BridgeCore
+
+    class Gateway:
+        def send_command(self, action, source):
+            pass
+
+    sent: list = []
+    core = BridgeCore(BridgeConfig(), sent.append, Gateway())
+    ap = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    parser = mavlink.MAVLink(None)
+    parser.robust_parsing = True
+
+    def heartbeat(t):
+        hb = ap.heartbeat_encode(mavlink.MAV_TYPE_FIXED_WING, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA,
+                                 mavlink.MAV_MODE_FLAG_SAFETY_ARMED, 10, mavlink.MAV_STATE_ACTIVE)
+        for m in parser.parse_buffer(bytes(hb.pack(ap))):
+            core.on_message(m, t)
+
+    def stops_sent():
+        return [m for m in sent if m.get_type() == "COMMAND_LONG" and m.command in (
+            mavlink.MAV_CMD_DO_FLIGHTTERMINATION, mavlink.MAV_CMD_DO_PARACHUTE)]
+
+    heartbeat(0.0)
+    for k in range(1, 20):  # link lost at 0 s (nothing more arrives); data_loss fires at 5 s
+        core.tick(0.5 * k)
+        if k == 10:
+            core.on_fire(FireSnapshot("data_loss", "auto", 400.0), 5.0)
+    assert not core.link_up and core.engine_stop.outcome == "exhausted", core.engine_stop.log
+    before = len(stops_sent())
+    heartbeat(20.0)  # the link is back
+    core.tick(20.0)
+    again = stops_sent()[before:]
+    assert again and again[0].command == mavlink.MAV_CMD_DO_FLIGHTTERMINATION, (
+        f"after the link came back: {len(again)} engine-stop commands sent (expected DO_FLIGHTTERMINATION again); "
+        f"sequence log {core.engine_stop.log}")

@@ -157,6 +157,8 @@ class BridgeCore:
                     self.link_up = True
                     self.link_ups += 1
                     self.intervals_requested_s = -math.inf  # (re)request streams after (re)connect
+                    if self.fired_reported:  # commands sent into a dead link: stop the engine now
+                        self._send_commands(self.engine_stop.restart(now_s))
         for sample in samples:
             self.publish(sample)
         return samples

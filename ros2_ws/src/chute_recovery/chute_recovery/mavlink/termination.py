@@ -17,7 +17,9 @@ Default order and why:
 Each command is sent up to ``retries`` times (confirmation 0, 1, ...) ``ack_timeout_s`` apart
 until its COMMAND_ACK arrives; ACCEPTED or IN_PROGRESS ends the sequence, any other result (or
 silence) moves to the next command. PX4 with COM_PARACHUTE answers termination by sending us
-DO_PARACHUTE RELEASE — the command arbiter accepts that as already fired.
+DO_PARACHUTE RELEASE — the command arbiter accepts that as already fired. When the link comes back
+after a fire (a data_loss fire happens while it is silent) and no command was accepted yet, the
+sequence starts again from the first command (``restart``).
 """
 
 from __future__ import annotations
@@ -80,6 +82,14 @@ class EngineStop:
             return []
         self._next_s = now_s
         return self.poll(now_s)
+
+    def restart(self, now_s: float) -> list[CommandToSend]:
+        """Run the sequence again from the first command unless it was accepted (the link came back)."""
+        if not self.started or self.outcome.endswith(":accepted"):
+            return []
+        self.log.append("restarted")
+        self.started, self.outcome, self._index, self._tries = False, "", 0, 0
+        return self.start(now_s)
 
     def current(self) -> str | None:
         """Name of the command being tried."""
