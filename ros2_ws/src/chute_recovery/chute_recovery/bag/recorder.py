@@ -6,7 +6,8 @@ its offered QoS profiles (``get_publishers_info_by_topic``) go into the channel 
 decide the request (rosbag2 ``adapt_request_to_offers``: reliable / transient-local only if
 every publisher offers it), with a deep keep-last queue. Callbacks receive the CDR bytes
 (``raw=True``) and ``MessageInfo``; log time = the recorder clock at reception (system time, or
-``/clock`` with ``use_sim_time``), publish time = the message's header stamp when its first field
+``/clock`` with ``use_sim_time``; what arrives before the first /clock is logged at its first time, or,
+if none comes, at wall-clock reception), publish time = the message's header stamp when its first field
 is a ``std_msgs/Header`` with a set stamp, else the DDS source timestamp.
 
 Throughput: after the executor hands over one message, the callback takes what else is already
@@ -17,6 +18,7 @@ executor round (wait-set rebuild, coroutine) per burst instead of per message.
 from __future__ import annotations
 
 import re
+import time
 from collections.abc import Iterable
 from typing import Any
 
@@ -32,6 +34,7 @@ from chute_recovery.bag.writer import BagWriter
 from chute_recovery.ros_util import message_class
 
 
+PENDING_MAX = 10_000  # messages held while a sim clock reads 0 (a recorder on sim time with no /clock at all)
 DRAIN_MAX = 256  # messages taken per callback beyond the first (bounds the time other callbacks wait)
 
 
@@ -71,12 +74,13 @@ class Recorder:
         self.errors: dict[str, int] = {}  # messages that could not be written, per topic
         self.rejected: set[str] = set()
         self._clock = node.get_clock()
+        self._pending: list[tuple[str, bytes, int | None, int]] = []  # (topic, data, publish ns, wall ns): _hold
         self.discover()
         # wall-clock (steady) timers: with use_sim_time a node-clock timer waits for /clock, which a plant holding
         # its start until the recorder subscribes never sends (the recording would miss the whole run)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._discovery_timer = node.create_timer(discovery_period_s, self.discover, clock=steady)
-        self._flush_timer = node.create_timer(min(0.25, writer.flush_period_s), writer.maybe_flush, clock=steady)
+        self._flush_timer = node.create_timer(min(0.25, writer.flush_period_s), self._on_flush_timer, clock=steady)
 
     def wanted(self, topic: str) -> bool:
         """Does the selection (list / regex / all, minus exclude and hidden) take ``topic``?"""
@@ -128,15 +132,12 @@ class Recorder:
             log_ns = self._clock.now().nanoseconds
             pub_ns = header_stamp_ns(data) if with_header else None
             if pub_ns is None:
-                pub_ns = int(info.get("source_timestamp", 0)) or log_ns
-            try:
-                self.writer.write(topic, data, log_ns, pub_ns)
-            except Exception as exc:  # noqa: BLE001 - e.g. disk full: log, count, keep the node alive
-                self.errors[topic] = self.errors.get(topic, 0) + 1
-                if self.errors[topic] == 1 or self.errors[topic] % 1000 == 0:
-                    log.error(f"could not write a {topic} message ({self.errors[topic]} so far): {exc}")
+                pub_ns = int(info.get("source_timestamp", 0)) or None
+            if log_ns == 0:  # use_sim_time before the first /clock: logged once the clock runs (write_pending)
+                self._hold(topic, data, pub_ns)
                 return
-            self.counts[topic] += 1
+            self.write_pending(log_ns)
+            self._write(topic, data, log_ns, pub_ns)
 
         def on_message(data: bytes, info: dict) -> None:
             store(data, info)
@@ -157,11 +158,50 @@ class Recorder:
             flush=True,
         )
 
+    def _write(self, topic: str, data: bytes, log_ns: int, pub_ns: int | None) -> None:
+        try:
+            self.writer.write(topic, data, log_ns, log_ns if pub_ns is None else pub_ns)
+        except Exception as exc:  # noqa: BLE001 - e.g. disk full: log, count, keep the node alive
+            self.errors[topic] = self.errors.get(topic, 0) + 1
+            if self.errors[topic] == 1 or self.errors[topic] % 1000 == 0:
+                self.node.get_logger().error(f"could not write a {topic} message ({self.errors[topic]} so far): {exc}")
+            return
+        self.counts[topic] += 1
+
+    def _hold(self, topic: str, data: bytes, pub_ns: int | None) -> None:
+        """Keep a message that arrived while the (sim) clock reads 0: a log time 0 would put it in 1970, decades
+        before the rest of the bag (a player would wait that long). Beyond ``PENDING_MAX`` the oldest is
+        written at its wall-clock reception."""
+        if not self._pending:
+            self.node.get_logger().warning("use_sim_time and no /clock yet: holding messages until the clock runs")
+        self._pending.append((topic, data, pub_ns, time.time_ns()))
+        if len(self._pending) > PENDING_MAX:
+            topic, data, pub_ns, wall_ns = self._pending.pop(0)
+            self._write(topic, data, wall_ns, pub_ns)
+
+    def write_pending(self, log_ns: int | None = None) -> None:
+        """Write the messages held before the clock ran: at ``log_ns`` (the clock's first time, which they
+        precede), or (None: the clock never ran) at their wall-clock reception."""
+        if not self._pending:
+            return
+        held, self._pending = self._pending, []
+        for topic, data, pub_ns, wall_ns in held:
+            self._write(topic, data, wall_ns if log_ns is None else log_ns, pub_ns)
+
+    def _on_flush_timer(self) -> None:
+        now_ns = self._clock.now().nanoseconds
+        if now_ns:
+            self.write_pending(now_ns)
+        self.writer.maybe_flush()
+
     def stop(self) -> dict[str, int]:
-        """Destroy subscriptions and timers (the caller closes the writer); returns per-topic counts."""
+        """Destroy subscriptions and timers, write what is still held (the caller closes the writer); returns
+        per-topic counts."""
         for sub in self.subscriptions.values():
             self.node.destroy_subscription(sub)
         self.subscriptions.clear()
+        now_ns = self._clock.now().nanoseconds
+        self.write_pending(now_ns or None)
         self.node.destroy_timer(self._discovery_timer)
         self.node.destroy_timer(self._flush_timer)
         return dict(self.counts)
