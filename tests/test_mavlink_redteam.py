@@ -363,3 +363,16 @@ def test_engine_stop_is_sent_again_when_the_link_comes_back_after_a_fire():
     assert again and again[0].command == mavlink.MAV_CMD_DO_FLIGHTTERMINATION, (
         f"after the link came back: {len(again)} engine-stop commands sent (expected DO_FLIGHTTERMINATION again); "
         f"sequence log {core.engine_stop.log}")
+
+
+def test_dataflash_log_without_gps_relalt_is_refused_with_the_field_named(tmp_path):
+    """ArduPilot logs after the 3.x series have GPS without RelAlt (TimeUS,I,Status,GMS,GWk,NSats,HDop,
+    Lat,Lng,Alt,Spd,GCrs,VZ,Yaw,U): the loader died with a bare AttributeError deep inside. Bad input
+    gets a clear error naming the message and field."""
+    lines = ["FMT, 128, 89, FMT, BBnNZ, Type,Length,Name,Format,Columns\n",
+             "FMT, 130, 50, GPS, QBBIHBcLLeffffB, TimeUS,I,Status,GMS,GWk,NSats,HDop,Lat,Lng,Alt,Spd,GCrs,VZ,Yaw,U\n",
+             "GPS, 1000000, 0, 3, 100000, 2200, 12, 0.8, -35.36, 149.16, 600.0, 20.0, 90.0, 0.5, 0.0, 1\n"]
+    path = tmp_path / "modern.log"
+    path.write_text("".join(lines))
+    with pytest.raises(ValueError, match="GPS.*RelAlt"):
+        load_dataflash(path)

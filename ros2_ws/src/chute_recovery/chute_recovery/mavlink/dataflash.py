@@ -5,7 +5,8 @@
   difference quotients of successive ATT angles (wrapped) through the ZYX Euler kinematics
   (``_body_rates``) at the midpoint attitude — not the Euler-angle rates themselves, which blow up
   near +-90 deg pitch (a slow yaw at 85 deg pitch would read as a tumble).
-- GPS: RelAlt m above home, Alt m AMSL, VZ m/s positive DOWN -> vertical_speed = -VZ.
+- GPS: RelAlt m above home, Alt m AMSL, VZ m/s positive DOWN -> vertical_speed = -VZ. Logs whose
+  GPS has no RelAlt (ArduPilot after the 3.x series) are refused with a ValueError naming it.
 - CTUN: BarAlt m above home (baro), CRate/CRt cm/s positive UP — used between GPS fixes (GPS is
   5 Hz, CTUN 10 Hz) with the latest GPS vertical speed, or CRate when no GPS is fresh.
 - MODE, EV (10 ARMED, 11 DISARMED, 16 TAKEOFF, 18 LAND_COMPLETE, 28 NOT_LANDED; ArduPilot AP_Logger
@@ -91,6 +92,9 @@ def load_dataflash(path: str | Path) -> list[tuple[float, Sample]]:
                 derive_rates.add(id(sample))  # after the stamps are spread (a shared stamp has dt = 0)
             out.append((t, sample))
         elif mtype == "GPS" and int(getattr(m, "Status", 0)) >= 3:
+            if not hasattr(m, "RelAlt"):
+                raise ValueError(f"{path}: GPS message without a RelAlt field (fields {m.get_fieldnames()}): "
+                                 "ArduPilot logs after the 3.x series are not supported by this loader")
             gps = (t, float(m.RelAlt), float(m.Alt), -float(m.VZ))
             height_m = gps[1]
             out.append((t, _altitude(boot_ms, amsl_m=gps[2], relative_m=gps[1], up_mps=gps[3], source="DF:GPS")))
