@@ -59,7 +59,7 @@ def _verdict_consistent(rep: dict) -> None:
 
 def test_cli_ground_test_halving_reports_every_member_and_notes_the_misses(tmp_path, capsys):
     conv, notes = _run_checked(tmp_path, capsys, "ground_10kg_p20")
-    assert set(conv) == {"element_halving", "time_step_halving"}
+    assert set(conv) == {"element_halving", "time_step_halving", "round_off"}
     for name, rep in conv.items():
         assert set(rep["changes"]) == {*(f"peak_tension_n.{k}" for k in TENSION_KEYS), "rocket_max_displacement_m",
                                        "t_line_stretch_s"}, name
@@ -74,6 +74,11 @@ def test_cli_ground_test_halving_reports_every_member_and_notes_the_misses(tmp_p
     assert conv["element_halving"]["changes"]["rocket_max_displacement_m"]["relative_change"] < cv.DISPLACEMENT_LIMIT
     # the step is converged: every peak and the displacement within the limits when dt is halved
     assert conv["time_step_halving"]["converged"], conv["time_step_halving"]["not_converged"]
+    # the ground test is well-conditioned: g × (1 ± 2e-12) moves nothing beyond round-off
+    ro = conv["round_off"]
+    assert ro["perturbation"]["field"] == "environment.gravity_mps2" and len(ro["perturbation"]["factors"]) == 4
+    worst = max(c["relative_change"] for c in ro["changes"].values())
+    assert worst < 1e-6, f"ground test moved {worst:.2e} under a 2e-12 change of g"
 
 
 def test_cli_recovery_halving_checks_elements_not_only_the_descent_switch(tmp_path, capsys):
@@ -89,6 +94,10 @@ def test_cli_recovery_halving_checks_elements_not_only_the_descent_switch(tmp_pa
     # The hard-point load the loads node publishes is resolution-converged (issue 3's 5 % peak criterion).
     hp = half["changes"]["peak_tension_n.vehicle_attachment"]
     assert hp["relative_change"] < cv.PEAK_TENSION_LIMIT, hp
+    ro = rep["round_off"]
+    _verdict_consistent(ro)
+    for path in ro["not_converged"]:
+        assert sum(f"round_off: {path}" in n and "sensitive to round-off" in n for n in notes) == 1, (path, notes)
     sw = rep["descent_switch_vs_full_chain"]["changes"]["touchdown_speed_mps"]
     assert sw["switched"] > 0 and sw["full_chain"] > 0
 
@@ -100,3 +109,21 @@ def test_cli_mortar_chain_halving(tmp_path, capsys):
                                    "t_line_stretch_s", "t_bag_strip_s"}
     _verdict_consistent(rep)
     assert rep["changes"]["t_line_stretch_s"]["relative_change"] < 0.01  # line stretch is resolution-stable
+
+
+def test_round_off_check_tells_a_chaotic_quantity_from_a_steady_one():
+    """check_round_off flags what moves under g × (1 ± 2e-12) and leaves what does not (fake runner, no physics)."""
+    from chute_sim.scenario import builtin_scenario_path, load_scenario
+
+    sc = load_scenario(builtin_scenario_path("ground_10kg_p20"))
+    g0 = sc.environment["gravity_mps2"]
+
+    def run(s):
+        g = s.environment["gravity_mps2"]
+        return {"steady": 2.0, "chaotic": 1.0 + (1.0 if (g - g0) * 1e12 > 15.0 else 0.0)}, None
+
+    rep = cv.check_round_off(sc, {"steady": 2.0, "chaotic": 1.0}, run, {"steady": 0.05, "chaotic": 0.05})
+    assert rep["not_converged"] == ["chaotic"] and rep["changes"]["steady"]["relative_change"] == 0.0
+    assert rep["changes"]["chaotic"]["perturbed"] == [1.0, 1.0, 1.0, 2.0]
+    (line,) = cv.unconverged_messages({"round_off": rep})
+    assert line.startswith("round_off: chaotic changed 100.0 %") and "sensitive to round-off" in line, line

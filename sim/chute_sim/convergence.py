@@ -102,6 +102,54 @@ def check_refinements(scenario: Scenario, summary: Mapping[str, Any], run: Runne
     return {name: check_halving(scenario, summary, run, limits, name) for name in REFINEMENTS}
 
 
+#: Round-off check: g × (1 + k·ROUND_OFF_REL), k in ROUND_OFF_STEPS. 1e-12 is far below any physical
+#: uncertainty of g (and of every other input) and a few thousand ulps of it: a well-conditioned peak does not move.
+ROUND_OFF_REL = 1.0e-12
+ROUND_OFF_STEPS = (-2, -1, 1, 2)
+
+
+def with_gravity_scaled(scenario: Scenario, factor: float) -> Scenario:
+    """The same scenario with ``environment.gravity_mps2`` multiplied by ``factor`` (re-validated)."""
+    raw = copy.deepcopy(scenario.to_dict())
+    raw["environment"]["gravity_mps2"] = scenario.environment["gravity_mps2"] * factor
+    return scenario_from_dict(raw, f"{scenario.source_file} (gravity × {factor!r})")
+
+
+def check_round_off(scenario: Scenario, summary: Mapping[str, Any], run: Runner,
+                    limits: Mapping[str, float | None], rel: float = ROUND_OFF_REL,
+                    steps: Iterable[int] = ROUND_OFF_STEPS) -> dict[str, Any]:
+    """Run ``scenario`` with g × (1 + k·rel) for each k and compare each with ``summary``
+    (:func:`compare_summaries`); a quantity's change is the largest over the runs.
+
+    A peak that moves by more than its limit under such a change is not decided by the model's inputs
+    but by which side of a slack ↔ taut switch round-off lands on (chaotic dynamics, e.g. a burnt-out
+    rocket jerked about on the canopy apex during inflation): an element- or step-halving change of the
+    same size is then no evidence of under-resolution. The report has the shape of
+    :func:`compare_summaries` (``not_converged`` = the sensitive quantities) plus ``perturbation``.
+    """
+    factors = [1.0 + k * rel for k in steps]
+    reports = [compare_summaries(run(with_gravity_scaled(scenario, f))[0], summary, limits, ("perturbed", "default"))
+               for f in factors]
+    changes: dict[str, dict[str, Any]] = {}
+    for path, limit in limits.items():
+        values = [r["changes"][path]["perturbed"] for r in reports]
+        rcs = [r["changes"][path]["relative_change"] for r in reports]
+        known = [x for x in rcs if x is not None]
+        changes[path] = {"default": reports[0]["changes"][path]["default"], "perturbed": values,
+                         "relative_change": max(known) if known else None, "limit": limit}
+    missed = [p for p, c in changes.items()
+              if c["limit"] is not None and c["relative_change"] is not None and not c["relative_change"] < c["limit"]]
+    return {"changes": changes, "not_converged": missed, "converged": not missed,
+            "perturbation": {"field": "environment.gravity_mps2", "factors": factors}}
+
+
+def check_all(scenario: Scenario, summary: Mapping[str, Any], run: Runner,
+              limits: Mapping[str, float | None]) -> dict[str, dict[str, Any]]:
+    """:func:`check_refinements` plus ``round_off`` (:func:`check_round_off`): what ``--check-convergence`` runs."""
+    return {**check_refinements(scenario, summary, run, limits),
+            "round_off": check_round_off(scenario, summary, run, limits)}
+
+
 def resolution_study(scenario: Scenario, scales: Iterable[float], run: Runner
                      ) -> list[tuple[float, dict[str, Any]]]:
     """``(scale, summary)`` of ``scenario`` run at each element-length scale (relative to its own)."""
@@ -116,5 +164,11 @@ def unconverged_messages(report: Mapping[str, Any], prefix: str = "") -> list[st
     out = []
     for path in report["not_converged"]:
         c = report["changes"][path]
-        out.append(f"{prefix}{path} changed {100 * c['relative_change']:.1f} % (limit {100 * c['limit']:g} %)")
+        line = f"{prefix}{path} changed {100 * c['relative_change']:.1f} % (limit {100 * c['limit']:g} %)"
+        if "perturbation" in report:
+            p = report["perturbation"]
+            rel = max(abs(f - 1.0) for f in p["factors"])
+            line += (f" under {p['field']} × (1 ± {rel:.0e}): sensitive to round-off (chaotic), so a refinement "
+                     "change of that size is not evidence of under-resolution")
+        out.append(line)
     return out

@@ -405,12 +405,14 @@ class RecoveryCli:
         return out + plot_recovery(self.history, out_dir, self.scenario.name)
 
     def convergence(self, summary: dict[str, Any]) -> dict[str, Any]:
-        """Three checks, each a :func:`chute_sim.convergence.compare_summaries`:
+        """Four checks, each a :func:`chute_sim.convergence.compare_summaries`:
 
         * ``element_halving`` / ``time_step_halving`` — the whole run again at half the element length /
           half the time step: peak member tensions, peak opening force and peak load factor (limit 5 %,
           issue 3's peak criterion), line stretch, full open, altitude lost to full open and touchdown
           speed (information);
+        * ``round_off`` — g × (1 ± 1e-12) (:func:`chute_sim.convergence.check_round_off`): a peak that moves past
+          its limit there is chaotic, and its halving change is no evidence of under-resolution;
         * ``descent_switch_vs_full_chain`` — the descent switch off (full chain to the ground) vs on
           (touchdown speed and drift, steady descent rate, peak opening force; information).
         """
@@ -420,7 +422,7 @@ class RecoveryCli:
             **cv.peak_tension_limits(TENSION_KEYS), "peak_opening_force_n": cv.PEAK_TENSION_LIMIT,
             "peak_vehicle_load_factor_g": cv.PEAK_TENSION_LIMIT, "t_line_stretch_s": None, "t_full_open_s": None,
             "altitude_loss_to_full_open_m": None, "touchdown_speed_mps": None}
-        out: dict[str, Any] = cv.check_refinements(self.scenario, summary, run_recovery, limits)
+        out: dict[str, Any] = cv.check_all(self.scenario, summary, run_recovery, limits)
         raw_extra = {**self.scenario.extra, "descent": {**self.scenario.extra.get("descent", {}), "model": "none"}}
         ref, _ = run_recovery(Scenario(**{**self.scenario.__dict__, "extra": raw_extra}))
         switch = cv.compare_summaries(summary, ref, dict.fromkeys(

@@ -640,14 +640,15 @@ def run_scenario(scenario: Scenario, canopy_aero: tr.CanopyAero | None = None,
 def convergence_check(scenario: Scenario, summary: dict[str, Any] | None = None) -> dict[str, Any]:
     """Re-run with half the element length and, separately, half the time step
     (:func:`chute_sim.convergence.check_refinements`): peak tensions (limit 5 %), maximum displacement (1 %),
-    issue 3's criteria, and the line-stretch time (information)."""
+    issue 3's criteria, and the line-stretch time (information); and with g × (1 ± 1e-12), ``round_off``
+    (:func:`chute_sim.convergence.check_round_off`): what moves there is chaotic, not under-resolved."""
     from chute_sim import convergence as cv
 
     if summary is None:
         summary, _ = run_scenario(scenario)
     limits: dict[str, float | None] = {**cv.peak_tension_limits(TENSION_KEYS),
                                        "rocket_max_displacement_m": cv.DISPLACEMENT_LIMIT, "t_line_stretch_s": None}
-    return cv.check_refinements(scenario, summary, run_scenario, limits)
+    return cv.check_all(scenario, summary, run_scenario, limits)
 
 
 def secant_stiffness_for(scenario: Scenario, member: str = "suspension_lines", peak: str = "deployment",

@@ -275,21 +275,70 @@ def resolution_study(name: str, scales: tuple[float, ...] | None = None) -> list
     return convergence.resolution_study(sc, scales or STUDY_SCALES[name], run)
 
 
+@functools.lru_cache(maxsize=None)
+def round_off_report(name: str) -> dict:
+    """:func:`chute_sim.convergence.check_round_off` of a shipped scenario's peak tensions at default resolution."""
+    from chute_sim.recovery import run_recovery
+
+    sc = load_scenario(builtin_scenario_path(name))
+    run = run_recovery if "canopy_aero" in sc.extra else run_scenario
+    return convergence.check_round_off(sc, dict(resolution_study(name))[1.0], run,
+                                       convergence.peak_tension_limits(TENSION_KEYS))
+
+
+#: A well-conditioned run's peaks move by no more than this under g × (1 ± 2e-12) (accumulated round-off).
+WELL_CONDITIONED_REL = 1.0e-6
+
+
+def round_off_rows() -> list[Row]:
+    """How far each peak moves under g × (1 ± 2e-12): nothing in the deployment runs; in the recovery the
+    slack ↔ taut events after inflation are chaotic (the spread every load of that run carries)."""
+    rows = []
+    for name in ("ground_10kg_p20", "uav_300m_35mps"):
+        rep = round_off_report(name)
+        worst = max(rep["changes"], key=lambda p: rep["changes"][p]["relative_change"])
+        rc = rep["changes"][worst]["relative_change"]
+        rows.append(Row(f"round_off_{name}", f"{name}: peak tensions under g × (1 ± 2e-12)",
+                        "a well-conditioned run does not move", f"worst {worst.split('.')[-1]} {rc:.1e}", "—",
+                        f"< {WELL_CONDITIONED_REL:.0e}", rc < WELL_CONDITIONED_REL))
+    rep = round_off_report(FLIGHT_SCENARIO)
+    ext = rep["changes"]["peak_tension_n.extraction_line"]
+    ext_vals = [ext["default"], *ext["perturbed"]]
+    hp = rep["changes"]["peak_tension_n.vehicle_attachment"]["relative_change"]
+    parts = []
+    for k in TENSION_KEYS:
+        c = rep["changes"][f"peak_tension_n.{k}"]
+        vals = [c["default"], *c["perturbed"]]
+        parts.append(f"{k} {min(vals):.0f}–{max(vals):.0f} N ({100 * c['relative_change']:.1f} %)")
+    rows.append(Row("round_off_flight", f"in flight ({FLIGHT_SCENARIO}, fire → touchdown): peak tensions under "
+                    "g × (1 ± 2e-12)", "a well-conditioned run does not move", "; ".join(parts), "—",
+                    "information: the spread of a chaotic run",  True,
+                    "the recovery's slack ↔ taut events after inflation are chaotic: the burnt-out rocket jerked on "
+                    f"the canopy apex (an extraction-line peak that round-off makes {min(ext_vals) / 1e3:.1f} to "
+                    f"{max(ext_vals) / 1e3:.1f} kN, against 19.86 kN), the hard point {100 * hp:.1f} %; a halving "
+                    "change within this spread is not under-resolution"))
+    return rows
+
+
 def flight_halving_rows(name: str = FLIGHT_SCENARIO, key: str = "flight_halving", label: str = "fire → touchdown"
                         ) -> list[Row]:
-    """Issue 3's halving criterion on an in-flight run (default: the recovery whose loads the ROS nodes report)."""
+    """Issue 3's halving criterion on an in-flight run (default: the recovery whose loads the ROS nodes report),
+    with each peak's round-off spread (:func:`round_off_report`) in the note."""
     study = dict(resolution_study(name))
     rep = convergence.compare_summaries(study[1.0], study[0.5], convergence.peak_tension_limits(TENSION_KEYS))
+    spread = round_off_report(name)["changes"]
     rows = []
     for k in TENSION_KEYS:
         c = rep["changes"][f"peak_tension_n.{k}"]
+        ro = spread[f"peak_tension_n.{k}"]["relative_change"]
+        note = f"round-off spread {100 * ro:.1f} % (row 'peak tensions under g × (1 ± 2e-12)')"
         rows.append(Row(f"{key}_{k}", f"in flight ({name}, {label}): halving the element length: peak tension {k}",
                         "change < 5 %",
                         f"{c['default']:.0f} N at {study[1.0]['t_peak_tension_s'][k]:.3f} s → {c['fine']:.0f} N at "
                         f"{study[0.5]['t_peak_tension_s'][k]:.3f} s: {100 * c['relative_change']:.1f} % (quarter "
                         f"length: {study[0.25]['peak_tension_n'][k]:.0f} N)", "—", "< 5 %",
                         f"peak_tension_n.{k}" not in rep["not_converged"],
-                        "no rated strength: no margin depends on it" if k == "canopy" else ""))
+                        note + ("; no rated strength: no margin depends on it" if k == "canopy" else "")))
     return rows
 
 
@@ -461,7 +510,7 @@ def validation_rows() -> list[Row]:
     return (rows + flight_halving_rows() + [flight_timestep_row()]
             + flight_halving_rows("uav_300m_35mps", "uav_halving", "deployment only, "
                                                                "no canopy inflation")
-            + identified_rows())
+            + round_off_rows() + identified_rows())
 
 
 def markdown(rows: list[Row], extra: str = "") -> str:
