@@ -376,3 +376,15 @@ def test_dataflash_log_without_gps_relalt_is_refused_with_the_field_named(tmp_pa
     path.write_text("".join(lines))
     with pytest.raises(ValueError, match="GPS.*RelAlt"):
         load_dataflash(path)
+
+
+def test_merged_clearance_of_an_altitude_without_relative_is_unknown_not_zero():
+    """The clearance moved by (relative - ALTITUDE's relative) must stay unknown when ALTITUDE has no
+    relative altitude (max(0, NaN) is 0 in Python: a 0 m clearance would hold the trigger below the floor)."""
+    enc = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    conv = MavlinkConverter()
+    _gpi(conv, 10.0, 500.0, 0.0)
+    _feed(conv, enc.altitude_encode(10_010_000, 900.0, 900.0, float("nan"), float("nan"), float("nan"), 480.0), 10.01)
+    _feed(conv, enc.global_position_int_encode(10040, LAT_E7, LON_E7, 900_000, 500_000, 0, 0, 0, 0), 10.04)  # ALTITUDE's turn
+    alt = _gpi(conv, 10.08, 500.0, 0.0)
+    assert math.isnan(alt.bottom_clearance_m), f"clearance {alt.bottom_clearance_m} m, expected NaN (cannot be moved)"

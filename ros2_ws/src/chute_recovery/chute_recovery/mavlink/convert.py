@@ -287,7 +287,8 @@ class MavlinkConverter:
     def _clearance_m(alt: Any, shift_m: float) -> float:
         if alt is None or not math.isfinite(alt.bottom_clearance) or alt.bottom_clearance < 0:
             return NAN
-        return max(0.0, float(alt.bottom_clearance) + shift_m)
+        clearance_m = float(alt.bottom_clearance) + shift_m
+        return max(0.0, clearance_m) if math.isfinite(clearance_m) else NAN
 
     @staticmethod
     def _finite_or_nan(x: Any) -> float:
