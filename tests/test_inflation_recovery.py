@@ -55,6 +55,21 @@ def test_summary_has_issue5_keys_and_events(floor_run):
     assert min(h.array("attachment_force_n")) >= 0.0, "no compression at the vehicle attachment"
 
 
+def test_history_has_every_member_peak_of_the_summary(floor_run):
+    """The CSV carries one column per reported member peak; its maximum is the summary's peak (the issue-3 rule
+    'one column per reported quantity', for the fire-to-touchdown run too)."""
+    s, h = floor_run
+    chain = h.array("model") == 0.0
+    reduced = ~chain
+    assert chain.any() and reduced.any()
+    for k, peak in s["peak_tension_n"].items():
+        col = h.array(f"tension_{k}_max_n")
+        assert np.nanmax(col) == pytest.approx(peak, rel=1e-9), f"{k}: history max {np.nanmax(col):.1f} N vs {peak:.1f} N"
+        assert np.all(np.isfinite(col[chain])), k
+    assert np.all(np.isnan(h.array("tension_canopy_max_n")[reduced])), "the descent model has no canopy tension"
+    assert np.array_equal(h.array("tension_sling_max_n")[reduced], h.array("attachment_force_n")[reduced])
+
+
 def test_filling_time_in_chain_matches_closed_form(floor_run):
     s, h = floor_run
     t = h.array("t_s")

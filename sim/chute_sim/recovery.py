@@ -13,7 +13,10 @@
 3. Touchdown: the UAV reaches the ground (interpolated within the step).
 
 :func:`run_recovery` returns ``(summary, history)``; the summary adds the issue-5 keys to the
-chain's summary.
+chain's summary. The history has ``tension_<member>_max_n`` for every member key of the summary's
+``peak_tension_n`` (maximum since the previous row, as in the deployment history); in the descent
+model's rows the canopy and extraction line are not modelled (NaN) and the other members carry its
+one line tension.
 """
 
 from __future__ import annotations
@@ -83,6 +86,19 @@ def _descent_cfg(scenario: Scenario) -> dict[str, Any]:
     return {**{k: f.default for k, f in DESCENT_FIELDS.items()}, **scenario.extra.get("descent", {})}
 
 
+def member_max_columns(tension_n: dict[str, float]) -> dict[str, float]:
+    """History columns ``tension_<member>_max_n`` (the deployment history's names) from member tensions keyed as
+    :data:`chute_sim.simulation.TENSION_KEYS`."""
+    return {f"tension_{k}_max_n": float(tension_n[k]) for k in TENSION_KEYS}
+
+
+def reduced_model_tensions(line_tension_n: float, n_lines: int) -> dict[str, float]:
+    """Member tensions of the descent model: its one spring is the suspension lines and the sling in series, so
+    they and the attachment carry its tension; the canopy and extraction line are not modelled there (NaN)."""
+    return {"extraction_line": math.nan, "canopy": math.nan, "suspension_line_each": line_tension_n / n_lines,
+            "suspension_lines_total": line_tension_n, "sling": line_tension_n, "vehicle_attachment": line_tension_n}
+
+
 class Recovery:
     """One fire-to-touchdown run (module docstring)."""
 
@@ -126,7 +142,8 @@ class Recovery:
                 "attachment_force_n": float(s[tr.S_FANCH]), "load_factor_g": u.load_factor_g,
                 "attachment_force_max_n": peak["vehicle_attachment"],
                 "load_factor_max_g": lf_max if sim.fired else u.load_factor_g,
-                "wake_factor": self.aero.wake.drag_factor() if self.aero.wake is not None else 1.0}
+                "wake_factor": self.aero.wake.drag_factor() if self.aero.wake is not None else 1.0,
+                **member_max_columns(peak)}
 
     def _track(self, row: dict[str, float]) -> None:
         if self.aero.started and row["attachment_force_n"] > self.peak_force_n:
@@ -243,7 +260,8 @@ class Recovery:
                 "added_mass_kg": smp.added_mass_kg, "canopy_drag_n": smp.canopy_drag_n,
                 "attachment_force_n": smp.tension_n, "load_factor_g": smp.payload_load_factor_g,
                 "attachment_force_max_n": smp.tension_n, "load_factor_max_g": smp.payload_load_factor_g,
-                "wake_factor": smp.wake_factor}
+                "wake_factor": smp.wake_factor, **member_max_columns(reduced_model_tensions(
+                    smp.tension_n, self.scenario.member("suspension_lines").n_lines))}
 
     def _touchdown(self, row: dict[str, float]) -> None:
         self.touchdown = row
