@@ -200,6 +200,24 @@ def test_data_loss_fires_after_stale_plus_persistence():
     assert fire.fire.height_agl_m == pytest.approx(300.0)
 
 
+@pytest.mark.parametrize("h_last_m, fires", [(260.0, False), (280.0, True)])
+def test_data_loss_floor_check_assumes_the_vehicle_may_be_falling(h_last_m, fires):
+    """A data-loss fire checks the envelope on a height nobody has measured for 5 s: the floor takes free fall from
+    the last vertical speed (½ g t² = 122.6 m at 5.0 s). Before, a level last sample at 260 m passed the floor
+    check at 5 s though the failing vehicle could by then be at 137 m (found by a red-team audit)."""
+    logic = flying(h=h_last_m)
+    p = logic.params
+    t_fire = p.stale_timeout_s + p.data_loss_persist_s
+    ds = [logic.tick(k * 0.01) for k in range(1, int(round((t_fire + 1.0) / 0.01)))]
+    fire = first_fire(ds)
+    low = h_last_m - 0.5 * tl.G_MPS2 * t_fire ** 2
+    if fires:
+        assert fire and fire.fire.reason == "data_loss", f"last height {h_last_m} m: floor bound {low:.1f} m >= 150 m"
+    else:
+        assert fire is None, f"last height {h_last_m} m, 5 s stale: could be at {low:.1f} m < 150 m, fired {fire}"
+        assert "below_floor" in ds[-1].status.inhibit_reasons, ds[-1].status
+
+
 def test_data_loss_not_when_on_ground_or_disabled():
     logic = tl.TriggerLogic()
     logic.on_status(status(0.0, landed=1), 0.0)

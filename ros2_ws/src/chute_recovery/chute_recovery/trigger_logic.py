@@ -91,9 +91,10 @@ PARAM_SPECS: dict[str, ParamSpec] = {
     "max_future_s": ParamSpec(0.2, 0.0, 5.0,
         "Stamps more than this ahead of the trigger's clock are rejected (clock skew / corrupt stamp)."),
     "height_hold_s": ParamSpec(6.0, 0.0, 30.0,
-        "How long the last altitude is extrapolated (h + v_up t, as an interval) for the envelope check when "
-        "altitude is stale; >= stale_timeout_s + data_loss_persist_s (+ 1 s margin) so data_loss can still check "
-        "the envelope."),
+        "How long the last altitude is extrapolated for the envelope check when altitude is stale, as an interval "
+        "from free fall (h + min(v_up, 0) t - g t^2/2) to h + max(v_up, 0) t; >= stale_timeout_s + "
+        "data_loss_persist_s (+ 1 s margin) so data_loss can still check the envelope (after 5 s the floor "
+        "check needs a last height 123 m above the floor)."),
     "loc_enable": ParamSpec(True, None, None, "Loss-of-control (attitude) trigger on/off."),
     "loc_roll_max_rad": ParamSpec(90.0 * DEG, 20.0 * DEG, 180.0 * DEG,
         "abs(roll) limit 90 deg: PX4 FD_FAIL_R is 60 deg, but this UAV must turn at up to 70 deg bank (issue 6); "
@@ -611,7 +612,12 @@ class TriggerLogic:
         return now_s - self._last_stamp[kind] <= limit
 
     def _height(self, now_s: float) -> tuple[float, float, float, str]:
-        """(nominal, low, high, source): last altitude extrapolated by v_up * age, NaN beyond height_hold_s."""
+        """(nominal, low, high, source): last altitude extrapolated by v_up * age, NaN beyond height_hold_s.
+
+        ``low`` is a floor the vehicle cannot be under: free fall from the last vertical speed,
+        ``h + min(v_up, 0) t − ½ g t²`` (data is lost most often when the vehicle is failing; only a vehicle
+        thrusting downward sinks faster); ``high`` climbs on at ``max(v_up, 0)`` (gravity only slows a climb).
+        The envelope check needs both inside, so a fire on a stale height is always inside the envelope."""
         a = self._alt
         if a is None or now_s - a.stamp_s > self.params.height_hold_s:
             return math.nan, math.nan, math.nan, "none"
@@ -621,7 +627,7 @@ class TriggerLogic:
                 break
         age = max(0.0, now_s - a.stamp_s)
         vz = a.vertical_speed_mps
-        return h + vz * age, h + min(vz, 0.0) * age, h + max(vz, 0.0) * age, source
+        return h + vz * age, h + min(vz, 0.0) * age - 0.5 * G_MPS2 * age * age, h + max(vz, 0.0) * age, source
 
     def _envelope_refusals(self, now_s: float) -> list[str]:
         _, low, high, source = self._height(now_s)
