@@ -218,6 +218,30 @@ def test_data_loss_floor_check_assumes_the_vehicle_may_be_falling(h_last_m, fire
         assert "below_floor" in ds[-1].status.inhibit_reasons, ds[-1].status
 
 
+def test_a_stalled_trigger_does_not_fire_data_loss_before_reading_its_queue():
+    """A 5 s stall of the trigger process itself (found by a red-team audit): rclpy runs the first timer tick
+    before the messages queued meanwhile, and that tick saw 5 s of 'lost' data and fired at 400 m. Now the first
+    tick after a gap in the ticks waits; the queued fresh samples come next and nothing fires."""
+    logic = flying(h=400.0)
+    for k in range(1, 101):  # normal 50 Hz ticks with fresh data up to 2.0 s
+        t = k * 0.02
+        logic.on_altitude(alt(t, 400.0), t)
+        logic.on_attitude(att(t), t)
+        assert logic.tick(t).fire is None
+    d = logic.tick(7.05)  # the process was stalled 5 s; fresh messages are queued behind this tick
+    assert d.fire is None and logic.tick_gaps == 1, d.status
+    logic.on_altitude(alt(7.04, 400.0), 7.05)
+    logic.on_attitude(att(7.04), 7.05)
+    assert all(logic.tick(7.05 + 0.02 * k).fire is None for k in range(1, 50))
+    # a link that really is silent still fires, one tick (20 ms) later than without the stall
+    logic = flying(h=400.0)
+    assert logic.tick(0.02).fire is None
+    d = logic.tick(5.5)
+    assert d.fire is None and logic.tick_gaps == 1
+    d = logic.tick(5.52)
+    assert d.fire and d.fire.reason == "data_loss", d.status
+
+
 def test_data_loss_not_when_on_ground_or_disabled():
     logic = tl.TriggerLogic()
     logic.on_status(status(0.0, landed=1), 0.0)

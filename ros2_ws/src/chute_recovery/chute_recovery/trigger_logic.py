@@ -57,6 +57,7 @@ ALTITUDE_ABS_MAX_M = 30_000.0  # above any 250 kg UAV's ceiling; below the int16
 ANGLE_TOL_RAD = 1e-6  # float round-off allowed on the +-pi, +-pi/2 bounds
 PERSIST_EPS_S = 1e-9  # round-off on stamp differences (e.g. 15 x 0.02 s != 0.3 s exactly)
 REASONS_KEPT = 10  # length of TriggerStatus.rejection_reasons
+TICK_RATE_HZ = 50.0  # clock-driven decisions (data loss) per second: the trigger node's default, and offline replay's
 
 TRIGGERS = ("loss_of_control", "tumble", "free_fall", "sink_rate", "data_loss")  # order = fire priority
 HEIGHT_SOURCES = ("bottom_clearance", "terrain", "relative_home")
@@ -391,6 +392,11 @@ class TriggerLogic:
         self.enabled = self.params.enabled
         self.fire_event: FireEvent | None = None
         self._now = -math.inf
+        # ticks of the logic's own clock: after a gap longer than stale_timeout_s the trigger itself was not
+        # running (a stalled process), so messages may be queued behind the tick: data loss waits one tick
+        self._last_tick_s = -math.inf
+        self._after_tick_gap = False
+        self.tick_gaps = 0
         self._att: AttitudeInput | None = None
         self._alt: AltitudeInput | None = None
         self._status: StatusInput | None = None
@@ -537,8 +543,18 @@ class TriggerLogic:
         return self._decide(now_s, "command", command_result="released", fire=fire)
 
     def tick(self, now_s: float) -> Decision:
-        """Clock-driven decision (data loss, freshness changes); call at the status/timer rate."""
-        return self._decide(self._advance(now_s), "tick")
+        """Clock-driven decision (data loss, freshness changes); call at the node's timer rate
+        (:data:`TICK_RATE_HZ`). The first tick after a gap longer than ``stale_timeout_s`` in the ticks
+        themselves does not fire data loss: the trigger, not the link, was stalled, and the messages that
+        arrived meanwhile may still be queued behind this tick (rclpy runs timers first)."""
+        now = self._advance(now_s)
+        if math.isfinite(self._last_tick_s) and now - self._last_tick_s > self.params.stale_timeout_s:
+            self._after_tick_gap = True
+            self.tick_gaps += 1
+        else:
+            self._after_tick_gap = False
+        self._last_tick_s = now
+        return self._decide(now, "tick")
 
     # -- internals ----------------------------------------------------------------------------
 
@@ -668,7 +684,7 @@ class TriggerLogic:
                 start = self._data_loss_started_s()
                 if self._armed_airborne() and now_s >= start:
                     active.append(name)
-                    if now_s - start >= p.data_loss_persist_s - PERSIST_EPS_S:
+                    if now_s - start >= p.data_loss_persist_s - PERSIST_EPS_S and not self._after_tick_gap:
                         met.append(name)
                 continue
             timer = self._persist[name]

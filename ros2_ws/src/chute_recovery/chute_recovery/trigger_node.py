@@ -30,7 +30,7 @@ from chute_recovery.ros_util import declare_ranged, fill_message, spin_node, sta
 
 NODE_PARAMS = {  # name: (default, low, high, description)
     "status_rate_hz": (2.0, 0.1, 50.0, "periodic TriggerStatus rate (issue 6: on change and at 2 Hz)"),
-    "tick_rate_hz": (50.0, 1.0, 1000.0, "clock-driven decisions (data loss) per second"),
+    "tick_rate_hz": (tl.TICK_RATE_HZ, 1.0, 1000.0, "clock-driven decisions (data loss) per second"),
     "publish_every_decision": (False, None, None, "publish a TriggerStatus after every decision (benchmarks)"),
 }
 

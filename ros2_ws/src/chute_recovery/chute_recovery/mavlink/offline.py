@@ -15,7 +15,7 @@ from chute_recovery import trigger_logic as tl
 from chute_recovery.mavlink.convert import AltitudeSample, AttitudeSample, Sample, StatusSample
 
 LANDED_STATE_UNDEFINED, LANDED_STATE_IN_AIR = 0, 2  # MAV_LANDED_STATE
-TICK_S = 0.05  # the trigger node's timer period (20 Hz) for clock-driven decisions (data loss)
+TICK_S = 1.0 / tl.TICK_RATE_HZ  # the trigger node's default timer period for clock-driven decisions (data loss)
 
 
 def to_trigger_input(sample: Sample, stamp_s: float) -> Any:
