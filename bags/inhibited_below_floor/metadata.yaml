@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 8348887420
+    nanoseconds: 9343054159
   starting_time:
-    nanoseconds_since_epoch: 1797056281982460974
-  message_count: 1647
+    nanoseconds_since_epoch: 1797081170469932267
+  message_count: 1668
   topics_with_message_count:
   - topic_metadata:
       name: /parameter_events
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_e28ce254ca8abc06abf92773b74602cdbf116ed34fbaf294fb9f81da9f318eac
-    message_count: 8
+    message_count: 7
   - topic_metadata:
       name: /loads/events
       type: chute_msgs/msg/LoadEvent
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_0ea2abb71d12ed70bcdcf336c008336a810e39e4e00965b10fd0e253bbabde3f
-    message_count: 26
+    message_count: 29
   - topic_metadata:
       name: /plant/canopy
       type: chute_msgs/msg/CanopyState
@@ -183,6 +183,28 @@ rosbag2_bagfile_information:
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_473a1fba08051c6dbbacedc78d780a894897fdb67ebcd871f21963fe476459c3
     message_count: 10
+  - topic_metadata:
+      name: /plant/ratings
+      type: chute_msgs/msg/TrainRatings
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: unknown
+        depth: 0
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_d91f23810154711ce37a02e90355b2c3e94366aebb23c1d739b64e66a47ee09c
+    message_count: 1
   - topic_metadata:
       name: /plant/rocket
       type: chute_msgs/msg/RocketState
@@ -248,7 +270,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_08f8a1d13923e5279f1ab1965be6f670636b4b1f5bab45b4fe0aeb65e5f8309f
-    message_count: 397
+    message_count: 401
   - topic_metadata:
       name: /uav/altitude
       type: chute_msgs/msg/Altitude
@@ -270,7 +292,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_032eb99a7a00e0bc5573682a9013ae2872812a101f00d63fd5069fef737d1afa
-    message_count: 397
+    message_count: 401
   - topic_metadata:
       name: /uav/attitude
       type: chute_msgs/msg/Attitude
@@ -292,7 +314,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_5752c75e0f361fe19fa09bdf62998ef22fd02d020d7764061da1fe0bf8e782a1
-    message_count: 397
+    message_count: 401
   - topic_metadata:
       name: /uav/status
       type: chute_msgs/msg/AutopilotStatus
@@ -314,7 +336,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_d534fe60390d6e773c10568a69a2d85d2164554ae278af464d1a3adca2f8f7a0
-    message_count: 16
+    message_count: 17
   - topic_metadata:
       name: /uav/velocity
       type: chute_msgs/msg/Velocity
@@ -336,7 +358,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_c15d7074e8b554cca9729a580dc0ba37069f681269dd4ee1a6039b27b34e686e
-    message_count: 396
+    message_count: 401
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -344,9 +366,9 @@ rosbag2_bagfile_information:
   files:
   - path: inhibited_below_floor_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797056281982460974
+      nanoseconds_since_epoch: 1797081170469932267
     duration:
-      nanoseconds: 8348887420
-    message_count: 1647
+      nanoseconds: 9343054159
+    message_count: 1668
   custom_data: {}
   ros_distro: kilted
