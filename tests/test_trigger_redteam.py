@@ -56,3 +56,19 @@ def test_enable_after_disable_still_restarts_the_persistence():
     logic.on_command(cmd(1.001, tl.CMD_ENABLE), 1.001)
     ds = stream(logic, 1.0, 2.0, make_att=lambda t: att(t, roll=2.0), make_alt=lambda t: alt(t))
     assert first_fire(ds).now_s == pytest.approx(1.02 + 0.3)
+
+
+def test_future_stamps_do_not_count_toward_persistence():
+    """Stamps up to max_future_s (0.2 s) ahead are accepted, and persistence counted them at face value:
+    two 115 deg roll samples stamped 1.02 and 1.32 s, received at 1.02 and 1.12 s, fired loss_of_control
+    after 0.1 s of the trigger's own time (persistence 0.3 s). Persistence now counts a sample at
+    min(stamp, receipt): the fire waits until 0.3 s of receipt time have passed."""
+    logic = flying()
+    early = [logic.on_attitude(att(1.02, roll=2.0), 1.02), logic.on_attitude(att(1.32, roll=2.0), 1.12)]
+    assert all(d.accepted for d in early), [d.rejection for d in early]
+    assert first_fire(early) is None, "fired after 0.1 s of receipt time on a stamp 0.2 s in the future"
+    later = [logic.on_attitude(att(t, roll=2.0), t) for t in (1.34, 1.36)]
+    fire = first_fire(later)
+    assert fire is not None and fire.now_s == pytest.approx(1.34), (
+        f"condition seen from 1.02 s of receipt time: expected the fire at the first sample >= 1.32 s (1.34), "
+        f"got {fire and fire.now_s}")

@@ -18,7 +18,8 @@ Autonomous triggers (each: enable, threshold, persistence) — defaults and thei
   ``free_fall_window_s`` of altitude messages;
 - ``data_loss``: armed and airborne (last status) while neither attitude nor altitude is fresh.
 
-Persistence of the sample-based triggers is measured on message stamps: the condition must hold in
+Persistence of the sample-based triggers is measured on message stamps, each clamped to its receipt
+time (a future stamp does not count time not yet lived through): the condition must hold in
 every accepted sample over at least the persistence time (a data gap longer than
 ``stale_timeout_s`` restarts it), so one stray sample followed by silence can never fire.
 A fire also needs the height above ground inside [``envelope_floor_m``, ``envelope_ceiling_m``];
@@ -454,8 +455,9 @@ class TriggerLogic:
         gap = p.stale_timeout_s
         loc = abs(msg.roll_rad) > p.loc_roll_max_rad or abs(msg.pitch_rad) > p.loc_pitch_max_rad
         rate = math.sqrt(msg.rollspeed_radps**2 + msg.pitchspeed_radps**2 + msg.yawspeed_radps**2)
-        self._persist["loss_of_control"].update(loc, msg.stamp_s, gap)
-        self._persist["tumble"].update(rate > p.tumble_rate_max_radps, msg.stamp_s, gap)
+        t_vouched = self._vouched_stamp(msg.stamp_s, now_s)
+        self._persist["loss_of_control"].update(loc, t_vouched, gap)
+        self._persist["tumble"].update(rate > p.tumble_rate_max_radps, t_vouched, gap)
         return self._decide(now_s, "attitude")
 
     def on_altitude(self, msg: AltitudeInput, now_s: float) -> Decision:
@@ -486,9 +488,10 @@ class TriggerLogic:
             return self._reject("altitude", bad, now_s)
         self._accept("altitude", msg.stamp_s)
         self._alt = msg
-        self._persist["sink_rate"].update(-msg.vertical_speed_mps > p.sink_rate_max_mps, msg.stamp_s,
+        t_vouched = self._vouched_stamp(msg.stamp_s, now_s)
+        self._persist["sink_rate"].update(-msg.vertical_speed_mps > p.sink_rate_max_mps, t_vouched,
                                           p.stale_timeout_s)
-        self._persist["free_fall"].update(self._free_fall_sample(msg), msg.stamp_s, p.stale_timeout_s)
+        self._persist["free_fall"].update(self._free_fall_sample(msg), t_vouched, p.stale_timeout_s)
         return self._decide(now_s, "altitude")
 
     def on_status(self, msg: StatusInput, now_s: float) -> Decision:
@@ -563,6 +566,15 @@ class TriggerLogic:
         if _finite(now_s) and now_s > self._now:
             self._now = float(now_s)
         return self._now
+
+    @staticmethod
+    def _vouched_stamp(stamp_s: float, now_s: float) -> float:
+        """The time persistence counts a sample at: its stamp, but never later than its receipt ``now_s``.
+
+        A stamp up to ``max_future_s`` ahead is accepted (clock skew), but time the trigger has not yet
+        lived through is not evidence that a condition held: two samples stamped 1.02 and 1.32 s and
+        received at 1.02 and 1.12 s are 0.1 s of observation, not 0.3 s."""
+        return min(stamp_s, now_s)
 
     def _status_timeout(self) -> float:
         return max(3.0, 3.0 * self.params.stale_timeout_s)
