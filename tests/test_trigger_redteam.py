@@ -4,7 +4,7 @@ adversarial input sequences, so it cannot come back."""
 from __future__ import annotations
 
 import pytest
-from test_trigger_logic import alt, att, first_fire, flying, stream
+from test_trigger_logic import alt, att, first_fire, flying, status, stream
 from trigger_helpers import tl
 
 
@@ -72,3 +72,37 @@ def test_future_stamps_do_not_count_toward_persistence():
     assert fire is not None and fire.now_s == pytest.approx(1.34), (
         f"condition seen from 1.02 s of receipt time: expected the fire at the first sample >= 1.32 s (1.34), "
         f"got {fire and fire.now_s}")
+
+
+def _alert_then_interrupted(interrupt, resume):
+    """115 deg roll from 0.02 s (ALERT, persistence 0.3 s not yet met at 0.2 s), ``interrupt`` at 0.21 s,
+    the roll continuing through 1.0 s, ``resume`` at 1.001 s, the roll continuing to 2 s: the decisions
+    from the resume on."""
+    logic = flying()
+    ds = stream(logic, 0.0, 0.2, make_att=lambda t: att(t, roll=2.0), make_alt=lambda t: alt(t))
+    assert ds[-1].status.state == tl.ALERT and first_fire(ds) is None
+    interrupt(logic, 0.21)
+    assert first_fire(stream(logic, 0.2, 1.0, make_att=lambda t: att(t, roll=2.0), make_alt=lambda t: alt(t))) is None
+    out = [resume(logic, 1.001)]
+    return out + stream(logic, 1.0, 2.0, make_att=lambda t: att(t, roll=2.0), make_alt=lambda t: alt(t))
+
+
+def test_rearming_restarts_the_persistence():
+    """Persistence kept counting while disarmed, so re-arming in ALERT fired at the arming status itself
+    on a condition seen only while disarmed (ArduPilot's AP_Parachute zeroes its timers while not flying).
+    It restarts on arming now: the fire comes 0.3 s after the first sample armed."""
+    ds = _alert_then_interrupted(lambda lg, t: lg.on_status(status(t, armed=False), t),
+                                 lambda lg, t: lg.on_status(status(t), t))
+    fire = first_fire(ds)
+    assert fire is not None and fire.now_s == pytest.approx(1.02 + 0.3), (
+        f"re-armed at 1.001 s with the roll holding: expected the fire at 1.32 s, got {fire and fire.now_s}")
+
+
+def test_enabled_parameter_restarts_the_persistence_like_the_enable_command():
+    """Setting the ``enabled`` parameter false -> true did not restart persistence (the ENABLE command did),
+    so the first sample after the parameter set fired on a condition seen while disabled."""
+    ds = _alert_then_interrupted(lambda lg, t: lg.set_params({"enabled": False}),
+                                 lambda lg, t: lg.set_params({"enabled": True}) and lg.tick(t))
+    fire = first_fire(ds)
+    assert fire is not None and fire.now_s == pytest.approx(1.02 + 0.3), (
+        f"enabled at 1.001 s with the roll holding: expected the fire at 1.32 s, got {fire and fire.now_s}")

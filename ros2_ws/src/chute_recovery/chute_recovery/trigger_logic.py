@@ -24,6 +24,8 @@ every accepted sample over at least the persistence time (a data gap longer than
 ``stale_timeout_s`` restarts it), so one stray sample followed by silence can never fire.
 A fire also needs the height above ground inside [``envelope_floor_m``, ``envelope_ceiling_m``];
 height source priority bottom_clearance > terrain > relative_home (first finite one).
+Persistence restarts whenever the trigger becomes able to fire: on arming / take-off (last status
+armed and airborne) and on enabling (DISABLE -> ENABLE command or the ``enabled`` parameter).
 If a trigger's persistence is met outside the envelope the trigger stays ALERT with the inhibit
 reason and fires when the vehicle enters the envelope with the condition still holding.
 """
@@ -421,9 +423,12 @@ class TriggerLogic:
         errors = new.validate()
         if errors:
             return False, "; ".join(errors)
+        restart = "enabled" in changes and self.fire_event is None and new.enabled != self.enabled
         if "enabled" in changes and self.fire_event is None:
             self.enabled = new.enabled
         self.params = new
+        if restart:  # as DISABLE / ENABLE: nothing observed while disabled counts after it
+            self._reset_triggers()
         return True, ""
 
     # -- inputs -------------------------------------------------------------------------------
@@ -514,6 +519,9 @@ class TriggerLogic:
         was_airborne = self._armed_airborne()
         self._status = msg
         if self._armed_airborne() and not was_airborne:
+            # persistence restarts on arming / take-off: conditions seen while disarmed or on the ground do
+            # not count (ArduPilot AP_Parachute::update() zeroes its sink timer while not flying)
+            self._reset_triggers()
             self._airborne_since_s = msg.stamp_s
         return self._decide(now_s, "status")
 
