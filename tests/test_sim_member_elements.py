@@ -134,3 +134,30 @@ def test_joined_link_conserves_energy_without_damping():
     assert sim.train.merged_members == {"extraction_line": "canopy"}
     worst, t_s = validation.worst_energy_residual(sim, 2.0)
     assert worst <= 0.01, f"energy residual {worst:.2%} of the thrust work at t = {t_s:.3f} s (tol 1 %)"
+
+
+@pytest.mark.parametrize("member, neighbour", [("extraction_line", "canopy"), ("sling", "suspension_lines")])
+def test_refining_the_elements_keeps_a_joined_link_joined(member, neighbour):
+    """Red-team audit: the join was decided at the run's element_length_scale, so refining the elements (the
+    resolution study, --check-convergence, a user's element_length_scale: 0.25) switched the model: a 1 cm
+    extraction line joined down to ×0.35 (20.9 kN) was a node of its own at ×0.25 and peaked at 46.6 kN (fine
+    reference 19.7–20.2 kN); the 1 cm sling 30.9 kN at ×0.5, 37.5 kN unjoined at ×0.35. A link joined at the
+    scenario's own elements stays joined at every finer scale."""
+    from chute_sim.train import Train
+
+    sc = scenario_from_dict(_raw("ground_10kg_p20", member, 0.01))
+    for scale in (1.0, 0.5, 0.35, 0.25, 0.125):
+        t = Train(sc.members, head_mass_kg=0.806, anchor_mass_kg=0.0, anchor_pinned=True, element_length_scale=scale)
+        assert t.merged_members == {member: neighbour}, f"1 cm {member} at element_length_scale {scale}"
+    # coarser than the scenario's own elements: the others' bounds only grow, the link stays joined
+    t = Train(sc.members, head_mass_kg=0.806, anchor_mass_kg=0.0, anchor_pinned=True, element_length_scale=2.0)
+    assert t.merged_members == {member: neighbour}
+
+
+def test_quarter_length_run_of_a_joined_link_stays_near_the_fine_reference():
+    """The 1 cm extraction line at a quarter of the element length: joined, near the fine reference (19.7–20.2 kN
+    measured with every scale joined), not the 46.6 kN of the unjoined light-apex mode it switched to."""
+    s = _run("ground_10kg_p20", "extraction_line", 0.01, t_end_s=0.85, element_length_scale=0.25)
+    assert s["numerics"]["merged_members"] == {"extraction_line": "canopy"}
+    pk = s["peak_tension_n"]["extraction_line"]
+    assert 17.0e3 < pk < 23.0e3, f"1 cm extraction line at ×0.25: {pk:.0f} N (joined fine reference 19.7–20.2 kN)"

@@ -166,12 +166,50 @@ def _with_element(b: MemberElements, e: int, props: dict) -> MemberElements:
     return replace(b, **fields)
 
 
+def _join_pair(blocks: list[MemberElements], i: int, j: int) -> None:
+    """Join one-element member ``i`` in series with the end element of its neighbour ``j`` (``i ± 1``), in place."""
+    short, nb = blocks[i], blocks[j]
+    if j == i + 1:
+        props = join_in_series(short, 0, nb, 0, short.name)
+        blocks[i] = _with_element(short, 0, props)
+        blocks[j] = replace(_with_element(nb, 0, props), shares_first=True)
+    else:
+        props = join_in_series(nb, len(nb.l0_m) - 1, short, 0, short.name)
+        blocks[j] = _with_element(nb, len(nb.l0_m) - 1, props)
+        blocks[i] = replace(_with_element(short, 0, props), shares_first=True)
+
+
+def join_members(blocks: list[MemberElements], joins: dict[str, str]
+                 ) -> tuple[list[MemberElements], dict[str, str]]:
+    """Apply ``{short member: neighbour}`` joins in order (what :func:`merge_short_member_blocks` decided, possibly
+    on another cutting of the same members); a member that is no longer one element here is left as it is (its
+    own elements resolve it). Returns the new blocks and the joins applied."""
+    blocks = list(blocks)
+    index = {b.name: i for i, b in enumerate(blocks)}
+    done: dict[str, str] = {}
+    for short, nb in joins.items():
+        i, j = index[short], index[nb]
+        if len(blocks[i].l0_m) == 1 and abs(i - j) == 1:
+            _join_pair(blocks, i, j)
+            done[short] = nb
+    return blocks, done
+
+
 def merge_short_member_blocks(blocks: list[MemberElements], head_mass_kg: float, anchor_mass_kg: float,
-                              ratio: float = SHORT_MEMBER_STEP_RATIO
+                              ratio: float = SHORT_MEMBER_STEP_RATIO,
+                              decide_on: list[MemberElements] | None = None
                               ) -> tuple[list[MemberElements], dict[str, str]]:
     """Join every one-element member whose bound is below ``ratio`` × the smallest bound of the other
     members' elements to its neighbour (the next member; the previous one for the last member), shortest
-    bound first, until none is left. Returns the new blocks and ``{short member: neighbour}``."""
+    bound first, until none is left. Returns the new blocks and ``{short member: neighbour}``.
+
+    ``decide_on``: the same members cut at another resolution on which to decide which are short (the
+    scenario's own element lengths: :class:`chute_sim.train.Train` passes them for a finer
+    ``element_length_scale``, so refining the elements does not switch a joined link back to a node of its own
+    — the others' bounds shrink with their elements, the link's does not); the joins are then applied to
+    ``blocks`` (:func:`join_members`)."""
+    if decide_on is not None:
+        return join_members(blocks, merge_short_member_blocks(decide_on, head_mass_kg, anchor_mass_kg, ratio)[1])
     merged: dict[str, str] = {}
     blocks = list(blocks)
     while True:
@@ -186,18 +224,12 @@ def merge_short_member_blocks(blocks: list[MemberElements], head_mass_kg: float,
         if not candidates or len(blocks) < 2:
             return blocks, merged
         _, i = min(candidates)
-        short = blocks[i]
         taken = set(merged) | set(merged.values())
         if i + 1 < len(blocks) and blocks[i + 1].name not in taken:
-            nb = blocks[i + 1]
-            props = join_in_series(short, 0, nb, 0, short.name)
-            blocks[i] = _with_element(short, 0, props)
-            blocks[i + 1] = replace(_with_element(nb, 0, props), shares_first=True)
+            j = i + 1
         elif i > 0 and blocks[i - 1].name not in taken:
-            nb = blocks[i - 1]
-            props = join_in_series(nb, len(nb.l0_m) - 1, short, 0, short.name)
-            blocks[i - 1] = _with_element(nb, len(nb.l0_m) - 1, props)
-            blocks[i] = replace(_with_element(short, 0, props), shares_first=True)
+            j = i - 1
         else:  # a one-member chain, or both neighbours taken: leave it (the step note names it)
             return blocks, merged
-        merged[short.name] = nb.name
+        _join_pair(blocks, i, j)
+        merged[blocks[i].name] = blocks[j].name

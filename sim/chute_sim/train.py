@@ -699,8 +699,12 @@ class Train:
         #: short member → the member it is joined to in series (massless joint, :func:`merge_short_members`)
         self.merged_members: dict[str, str] = {}
         if merge_short_members:
+            # decided on the scenario's own elements when refined: a finer element_length_scale must not switch a
+            # joined link back to a node of its own (a 1 cm belt: 23 kN joined, 47 kN unjoined at ×0.25)
+            decide = None if element_length_scale >= 1.0 else [member_elements(spec, 1.0, include_damping)
+                                                                for spec in members]
             blocks, self.merged_members = merge_short_member_blocks(
-                blocks, head_mass_kg, np.inf if anchor_pinned else anchor_mass_kg)
+                blocks, head_mass_kg, np.inf if anchor_pinned else anchor_mass_kg, decide_on=decide)
         self.member_names: list[str] = []
         l0s, eas, cds, masses, fres, nls, cstarts, clens, drags, frics = [], [], [], [], [], [], [], [], [], []
         self.curve_s: list[float] = [0.0, 1.0]
