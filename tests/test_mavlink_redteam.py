@@ -388,3 +388,23 @@ def test_merged_clearance_of_an_altitude_without_relative_is_unknown_not_zero():
     _feed(conv, enc.global_position_int_encode(10040, LAT_E7, LON_E7, 900_000, 500_000, 0, 0, 0, 0), 10.04)  # ALTITUDE's turn
     alt = _gpi(conv, 10.08, 500.0, 0.0)
     assert math.isnan(alt.bottom_clearance_m), f"clearance {alt.bottom_clearance_m} m, expected NaN (cannot be moved)"
+
+
+# ------------------------------------------------------------------------------ vertical speed of merged samples
+
+
+def test_altitude_samples_take_the_freshest_vertical_speed_not_a_stale_gpi():
+    """The vertical speed merged into ALTITUDE samples came from GLOBAL_POSITION_INT whenever one had been
+    received within 1.5 s, so a 1.4 s old 'level' vz hid a VFR_HUD climb of -20 m/s received 0.1 s before:
+    sink_rate (15 m/s) and free fall see the stale value. The latest received of the two wins now."""
+    enc = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    conv = MavlinkConverter()
+    _gpi(conv, 10.0, 500.0, 0.0)  # level at 500 m
+    assert _feed(conv, enc.vfr_hud_encode(30.0, 30.0, 0, 50, 900.0, -20.0), 11.3) == []  # joins the next sample
+    [s] = _feed(conv, enc.altitude_encode(11_400_000, 900.0, 900.0, 500.0, 500.0, 500.0, float("nan")), 11.4)
+    assert s.vertical_speed_mps == pytest.approx(-20.0), (
+        f"GPI vz 0 received at 10.0 s, VFR_HUD climb -20 m/s at 11.3 s, ALTITUDE at 11.4 s: ours "
+        f"{s.vertical_speed_mps} m/s, expected -20 (the fresher)")
+    _feed(conv, enc.global_position_int_encode(11500, LAT_E7, LON_E7, 898_000, 498_000, 0, 0, 1800, 0), 11.5)
+    alt = _gpi(conv, 11.54, 497.0, 18.0)  # a GPI's own vz wins on its own samples
+    assert alt.vertical_speed_mps == pytest.approx(-18.0), alt

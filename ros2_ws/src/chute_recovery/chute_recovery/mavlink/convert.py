@@ -14,8 +14,9 @@ shell copies them one to one. Conventions (MAVLink common.xml field docs):
   ALTITUDE (terrain, bottom clearance) move with the change of relative altitude since it.
 - ALTITUDE (#141): metres; altitude_terrain <= -1000 means unknown (the spec says < -1000; exactly
   -1000 is what senders fill in); bottom_clearance NaN (or < 0) unknown -> NaN.
-- VFR_HUD (#74): alt m AMSL, climb m/s positive UP; a fallback for vertical speed and AMSL
-  when neither #33 nor #141 is fresh.
+- VFR_HUD (#74): alt m AMSL, climb m/s positive UP; a fallback for AMSL when neither #33 nor
+  #141 is fresh. Vertical speed of a sample is that of the latest received of #33 and #74 (both
+  carry the EKF's vertical velocity), so a 1.5 s old #33 vz never hides a fresh climb.
 - Velocity (chute_msgs/Velocity): every GLOBAL_POSITION_INT gives north/east/up = vx/100,
   vy/100, -vz/100 (cm/s NED -> m/s, up positive), with groundspeed/airspeed of a fresh VFR_HUD
   merged in (NaN otherwise). A VFR_HUD while no #33 is fresh gives a velocity sample with
@@ -271,11 +272,14 @@ class MavlinkConverter:
         return self._boot_ms_now(now_s)
 
     def _vertical_speed(self, now_s: float) -> float:
-        gpi = self._fresh(self._gpi, now_s)
-        if gpi is not None:
-            return -gpi.vz / 100.0
-        hud = self._fresh(self._hud, now_s)
-        return float(hud.climb) if hud is not None else NAN
+        """Up speed from the latest received of GLOBAL_POSITION_INT (-vz/100) and VFR_HUD (climb), both the
+        autopilot's EKF vertical velocity; on equal receipt times GLOBAL_POSITION_INT. NaN without either."""
+        candidates = []
+        if self._fresh(self._gpi, now_s) is not None:
+            candidates.append((self._gpi[0], 1, -self._gpi[1].vz / 100.0))
+        if self._fresh(self._hud, now_s) is not None and math.isfinite(self._hud[1].climb):
+            candidates.append((self._hud[0], 0, float(self._hud[1].climb)))
+        return max(candidates)[2] if candidates else NAN
 
     def _terrain_m(self, alt: Any, relative_m: float, shift_m: float, now_s: float) -> float:
         if alt is not None and math.isfinite(alt.altitude_terrain) and alt.altitude_terrain > ALTITUDE_UNKNOWN_BELOW_M:
