@@ -161,3 +161,21 @@ def test_quarter_length_run_of_a_joined_link_stays_near_the_fine_reference():
     assert s["numerics"]["merged_members"] == {"extraction_line": "canopy"}
     pk = s["peak_tension_n"]["extraction_line"]
     assert 17.0e3 < pk < 23.0e3, f"1 cm extraction line at ×0.25: {pk:.0f} N (joined fine reference 19.7–20.2 kN)"
+
+
+def test_two_short_links_do_not_keep_each_other_from_being_joined():
+    """Red-team audit: each 1 cm link was compared with the smallest bound of every other member, the other 1 cm link
+    included, so a 1 cm extraction line (bound 37.9 µs) and a 1 cm sling (48.1 µs), each joined alone, were both
+    left as nodes of their own together: the train stepped at 18.0 µs instead of ≈ 65 µs (and rang as unjoined
+    links do: 68.5 / 66.7 kN). The reference is the bound of the members that cannot be joined (several elements)."""
+    from chute_sim.train import Train
+
+    raw = _raw("ground_10kg_p20", "extraction_line", 0.01)
+    raw["train"]["sling"]["length_m"] = 0.01
+    sc = scenario_from_dict(raw)
+    t = Train(sc.members, head_mass_kg=0.806, anchor_mass_kg=0.0, anchor_pinned=True)
+    assert t.merged_members == {"extraction_line": "canopy", "sling": "suspension_lines"}
+    dt, _ = t.stable_time_step(0.5, 0.5)
+    one, _ = Train(scenario_from_dict(_raw("ground_10kg_p20", "extraction_line", 0.01)).members, head_mass_kg=0.806,
+                   anchor_mass_kg=0.0, anchor_pinned=True).stable_time_step(0.5, 0.5)
+    assert dt >= 0.9 * one, f"both links joined: step {dt * 1e6:.1f} µs vs {one * 1e6:.1f} µs with one 1 cm link"

@@ -200,7 +200,8 @@ def merge_short_member_blocks(blocks: list[MemberElements], head_mass_kg: float,
                               decide_on: list[MemberElements] | None = None
                               ) -> tuple[list[MemberElements], dict[str, str]]:
     """Join every one-element member whose bound is below ``ratio`` × the smallest bound of the other
-    members' elements to its neighbour (the next member; the previous one for the last member), shortest
+    members' elements (those of several elements, when there are any: another one-element link is no
+    reference) to its neighbour (the next member; the previous one for the last member), shortest
     bound first, until none is left. Returns the new blocks and ``{short member: neighbour}``.
 
     ``decide_on``: the same members cut at another resolution on which to decide which are short (the
@@ -218,7 +219,11 @@ def merge_short_member_blocks(blocks: list[MemberElements], head_mass_kg: float,
         for i, b in enumerate(blocks):
             if len(b.l0_m) != 1 or b.name in merged or any(n == b.name for n in merged.values()):
                 continue
-            others = [x for j, bj in enumerate(bounds) if j != i and blocks[j].name not in merged for x in bj]
+            rest = [j for j in range(len(blocks)) if j != i and blocks[j].name not in merged]
+            # the reference is what the members that cannot be joined (several elements) need: another short
+            # one-element link must not hold this one back (two 1 cm belts kept each other at 18 µs)
+            multi = [j for j in rest if len(blocks[j].l0_m) > 1]
+            others = [x for j in (multi or rest) for x in bounds[j]]
             if others and bounds[i][0] < ratio * min(others):
                 candidates.append((bounds[i][0], i))
         if not candidates or len(blocks) < 2:
