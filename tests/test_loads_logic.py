@@ -160,3 +160,48 @@ def test_config_validation():
         LoadsLogic(LoadsConfig(sling_rated_n=-1.0))
     with pytest.raises(ValueError, match="design_factor"):
         LoadsLogic(LoadsConfig(design_factor=0.5))
+
+
+def test_joined_series_element_counts_for_both_members():
+    """A short link the plant joined in series to its neighbour's end element (chute_sim.member_elements) is one
+    element named after both ("suspension_lines+sling"): it carries both members' tension (red-team audit: named
+    after the short member only, it was left out of the lines, which under-reported them, and a joined 1 cm
+    suspension-line member left the sling with no element at all: no tension, margin or exceedance)."""
+    members = ["extraction_line+canopy", "canopy", "canopy", "suspension_lines", "suspension_lines+sling"]
+    out, _ = LoadsLogic().on_train(snap(0.0, tensions=[400.0, 300.0, 310.0, 800.0, 830.0], members=members,
+                                        element_peak_tension_n=(500.0, 0.0, 0.0, 0.0, 900.0),
+                                        element_peak_time_s=(0.1, -1.0, -1.0, -1.0, 0.2)))
+    m = loads_by_name(out)
+    assert m["extraction_line"].tension_n == 400.0 and m["canopy"].tension_n == 400.0
+    assert m["suspension_lines_total"].tension_n == 830.0 and m["sling"].tension_n == 830.0
+    assert m["vehicle_attachment"].tension_n == 830.0
+    assert m["suspension_lines_total"].peak_tension_n == 900.0 and m["canopy"].peak_tension_n == 500.0
+    logic = LoadsLogic()
+    out, _ = logic.on_train(snap(0.0, tensions=[400.0, 830.0], members=["suspension_lines+sling", "bogus+sling"]))
+    assert logic.unknown_members == {"bogus+sling"}
+
+
+def test_loads_of_a_plant_with_a_joined_sling_match_its_summary():
+    """End to end with chute_sim: a 1 cm sling joined to the suspension lines; the loads node's line tension is the
+    plant's (ground test 10 kg: it read 29 930 N of the plant's 30 116 N peak, the joined element left out)."""
+    import copy
+
+    from chute_sim.scenario import builtin_scenario_path, load_scenario, scenario_from_dict
+    from chute_sim.simulation import Simulation
+
+    raw = copy.deepcopy(load_scenario(builtin_scenario_path("ground_10kg_p20")).to_dict())
+    raw["train"]["sling"]["length_m"] = 0.01
+    raw["numerics"]["t_end_s"] = 0.85
+    sim = Simulation(scenario_from_dict(raw))
+    assert sim.train.merged_members == {"sling": "suspension_lines"}
+    sim.fire()
+    sim.advance_to(0.85)
+    t = sim.train
+    names = tuple(sim.snapshot().train.element_member)
+    out, _ = LoadsLogic().on_train(snap(0.85, tensions=t.tensions(), members=names, n_suspension_lines=40,
+                                        element_peak_tension_n=tuple(t.peaks[:, 0]),
+                                        element_peak_time_s=tuple(t.peaks[:, 1])))
+    m = loads_by_name(out)
+    want = sim.summary()["peak_tension_n"]
+    for key in ("suspension_lines_total", "sling", "canopy", "extraction_line"):
+        assert m[key].peak_tension_n == pytest.approx(want[key], rel=1e-12), f"{key}: loads {m[key].peak_tension_n:.0f} N, plant {want[key]:.0f} N"

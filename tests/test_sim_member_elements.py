@@ -123,7 +123,7 @@ def test_joined_link_reports_its_tension_under_both_members():
     m = t.member_tensions()
     assert m["extraction_line"] == pytest.approx(float(t.tensions()[e.start]))
     assert m["canopy"] >= m["extraction_line"] - 1e-9
-    assert t.member_names[e.start] == "extraction_line"
+    assert t.member_names[e.start] == "extraction_line+canopy", "named after both members (the loads node reads it)"
 
 
 def test_joined_link_conserves_energy_without_damping():

@@ -11,8 +11,8 @@ joins it in series with the neighbouring element through a massless joint (its m
 outer nodes). The joined element carries the force both parts carry, with
 :func:`chute_sim.materials.series_curve` as its force–strain curve (elongations add), the dashpots in series
 (``1/c = Σ l_p / C_p``), the drag of both, and the length-weighted pay-out resistance. It is listed under
-the short member's name and also belongs to the neighbour's element range, so both members report its
-tension.
+both members' names in chain order (``"suspension_lines+sling"``, :func:`joined_element_name`: what the ROS
+loads node reads) and belongs to both members' element ranges, so both report its tension.
 """
 
 from __future__ import annotations
@@ -28,6 +28,8 @@ from chute_sim.scenario import MemberSpec
 #: of the smallest bound of any other member's element (the same ratio at which ``chute-sim run`` warns that
 #: one member holds the step, :func:`chute_sim.simulation.step_limit_note`).
 SHORT_MEMBER_STEP_RATIO = 0.5
+#: Separator of the two member names of a series element (:func:`joined_element_name`).
+JOINED_SEP = "+"
 
 
 @dataclass(frozen=True)
@@ -166,15 +168,21 @@ def _with_element(b: MemberElements, e: int, props: dict) -> MemberElements:
     return replace(b, **fields)
 
 
+def joined_element_name(first: str, second: str) -> str:
+    """Name of a series element of two members in chain order, ``"extraction_line+canopy"`` (the snapshot's
+    ``element_member``: the loads node credits its tension to both, ``chute_recovery.loads_logic.JOINED_SEP``)."""
+    return f"{first}{JOINED_SEP}{second}"
+
+
 def _join_pair(blocks: list[MemberElements], i: int, j: int) -> None:
     """Join one-element member ``i`` in series with the end element of its neighbour ``j`` (``i ± 1``), in place."""
     short, nb = blocks[i], blocks[j]
     if j == i + 1:
-        props = join_in_series(short, 0, nb, 0, short.name)
+        props = join_in_series(short, 0, nb, 0, joined_element_name(short.name, nb.name))
         blocks[i] = _with_element(short, 0, props)
         blocks[j] = replace(_with_element(nb, 0, props), shares_first=True)
     else:
-        props = join_in_series(nb, len(nb.l0_m) - 1, short, 0, short.name)
+        props = join_in_series(nb, len(nb.l0_m) - 1, short, 0, joined_element_name(nb.name, short.name))
         blocks[j] = _with_element(nb, len(nb.l0_m) - 1, props)
         blocks[i] = replace(_with_element(short, 0, props), shares_first=True)
 

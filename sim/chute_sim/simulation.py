@@ -54,7 +54,8 @@ class RocketSnapshot:
 
 @dataclass
 class TrainSnapshot:
-    """Chain state: node positions, element strain/tension, member of each element, lengths, phase."""
+    """Chain state: node positions, element strain/tension, member of each element (a series element of two joined
+    members: both names, ``"suspension_lines+sling"``), lengths, phase."""
 
     node_x_m: np.ndarray
     node_z_m: np.ndarray

@@ -716,7 +716,7 @@ class Train:
             self._slices[b.name] = slice(start, start + len(b.l0_m))
             for e in range(len(b.l0_m)):
                 if e == 0 and b.shares_first:
-                    continue  # the series element is already in (listed under the short member's name)
+                    continue  # the series element is already in (named after both members)
                 self.member_names.append(b.element_names[e])
                 l0s.append(b.l0_m[e])
                 masses.append(b.mass_kg[e])

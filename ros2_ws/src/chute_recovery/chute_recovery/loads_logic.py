@@ -39,6 +39,9 @@ MEMBER_ALIASES = {
     "extraction_line": "extraction_line", "canopy": "canopy", "suspension_lines": "suspension_lines",
     "suspension_line": "suspension_lines", "lines": "suspension_lines", "sling": "sling", "riser": "sling",
 }
+# A series element the plant joined from two members (chute_sim.member_elements: a short link and its neighbour's
+# end element) is named after both, "extraction_line+canopy": it carries the tension of both.
+JOINED_SEP = "+"
 # the config field that rates each output member
 RATING_FIELDS = {"extraction_line": "extraction_line_rated_n", "canopy": "canopy_rated_n",
                  "suspension_line_each": "suspension_line_rated_n", "suspension_lines_total": "suspension_line_rated_n",
@@ -51,6 +54,13 @@ MAX_LINES = 500  # the scenario schema's bound on n_lines (chute_sim.scenario: 1
 # last accepted stamp is taken as the corrupt one (a single far-future stamp must not lock the
 # monitor out for good): 3 = 60 ms of the plant's 50 Hz /plant/train.
 RESYNC_AFTER = 3
+
+
+def member_keys(name: str) -> list[str] | None:
+    """Members (``MEMBER_ALIASES`` values) an element named ``name`` belongs to: both parts of a joined series
+    element (``JOINED_SEP``); None if any part is unknown."""
+    keys = [MEMBER_ALIASES.get(part) for part in name.split(JOINED_SEP)]
+    return None if any(k is None for k in keys) else keys
 
 
 @dataclass
@@ -350,11 +360,12 @@ class LoadsLogic:
     def _member_tensions(self, snap: TrainSnapshot) -> dict[str, float]:
         per: dict[str, float] = {}
         for tension, name in zip(snap.element_tension_n, snap.element_member):
-            key = MEMBER_ALIASES.get(name)
-            if key is None:
+            keys = member_keys(name)
+            if keys is None:
                 self.unknown_members.add(name)
                 continue
-            per[key] = max(per.get(key, 0.0), tension)
+            for key in keys:
+                per[key] = max(per.get(key, 0.0), tension)
         out = {k: per[k] for k in ("extraction_line", "canopy", "sling") if k in per}
         if "canopy" not in out and math.isfinite(self.canopy_force_n):
             out["canopy"] = self.canopy_force_n
@@ -378,9 +389,9 @@ class LoadsLogic:
         peaks, times = snap.element_peak_tension_n, snap.element_peak_time_s
         if len(peaks) == len(snap.element_member) == len(times) and peaks:
             for value, t, name in zip(peaks, times, snap.element_member):
-                key = MEMBER_ALIASES.get(name)
-                if key is not None and math.isfinite(value) and value > out.get(key, (0.0, 0.0))[0]:
-                    out[key] = (value, t)
+                for key in member_keys(name) or ():
+                    if math.isfinite(value) and value > out.get(key, (0.0, 0.0))[0]:
+                        out[key] = (value, t)
         if "suspension_lines" in out:
             total = out.pop("suspension_lines")
             out["suspension_lines_total"] = total
@@ -393,7 +404,7 @@ class LoadsLogic:
     def _uav_end_index(snap: TrainSnapshot) -> int:
         """The element at the UAV: the last one (plant order), unless the sling is listed first."""
         members = snap.element_member
-        if members and MEMBER_ALIASES.get(members[0]) == "sling" and MEMBER_ALIASES.get(members[-1]) != "sling":
+        if members and "sling" in (member_keys(members[0]) or ()) and "sling" not in (member_keys(members[-1]) or ()):
             return 0
         return len(members) - 1
 
