@@ -94,8 +94,10 @@ def test_vfr_hud_is_a_fallback_only():
 def test_velocity_from_global_position_int_units_and_signs_with_vfr_hud_speeds():
     """vx/vy/vz cm/s NED -> north/east/UP m/s; VFR_HUD airspeed/groundspeed merged while fresh, NaN before."""
     enc, conv = frames(), MavlinkConverter()
-    gpi = enc.global_position_int_encode(5000, 0, 0, 612_000, 120_000, 3012, -1540, 250, 9000)
-    alt, v = convert_one(conv, gpi, enc, 10.0)
+    def gpi_at(boot_ms):
+        return enc.global_position_int_encode(boot_ms, 0, 0, 612_000, 120_000, 3012, -1540, 250, 9000)
+
+    alt, v = convert_one(conv, gpi_at(5000), enc, 10.0)
     assert isinstance(v, VelocitySample) and v.source == "GLOBAL_POSITION_INT" and v.time_boot_ms == 5000
     assert (v.north_mps, v.east_mps) == pytest.approx((30.12, -15.40), abs=1e-9), "vx 3012, vy -1540 cm/s -> m/s"
     assert v.up_mps == pytest.approx(-2.5, abs=1e-9), "vz +250 cm/s (down) -> up -2.5 m/s"
@@ -103,9 +105,9 @@ def test_velocity_from_global_position_int_units_and_signs_with_vfr_hud_speeds()
     assert math.isnan(v.airspeed_mps) and math.isnan(v.groundspeed_mps), "no VFR_HUD yet -> NaN"
     assert convert_one(conv, enc.vfr_hud_encode(33.5, 34.0, 90, 50, 612.0, -2.5), enc, 10.05) == [], \
         "VFR_HUD while GLOBAL_POSITION_INT is fresh yields nothing of its own"
-    [_, v2] = convert_one(conv, gpi, enc, 10.1)
+    [_, v2] = convert_one(conv, gpi_at(5100), enc, 10.1)
     assert (v2.airspeed_mps, v2.groundspeed_mps) == pytest.approx((33.5, 34.0)), "fresh VFR_HUD speeds merged in"
-    [_, v3] = convert_one(conv, gpi, enc, 10.05 + 1.6)
+    [_, v3] = convert_one(conv, gpi_at(6650), enc, 10.05 + 1.6)
     assert math.isnan(v3.airspeed_mps), "a VFR_HUD older than FIELD_FRESH_S is not merged"
 
 

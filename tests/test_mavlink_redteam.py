@@ -259,8 +259,11 @@ def test_valid_frames_with_random_payloads_from_the_autopilot_are_rejected_witho
         assert not [e for e in errors if "error" in e], errors[-5:]
         assert bridge.core.converter.garbage.frames_ok >= 0.99 * n, bridge.core.converter.garbage.as_dict()
         assert bridge.gateway.fires == [], bridge.gateway.fires
-        rejected = logic.rejected
-        assert rejected["attitude"] > 100 and rejected["altitude"] > 100 and rejected["status"] > 100, rejected
+        refused = bridge.core.converter.time_refused  # repeated / backwards time_boot_ms, before the logic
+        rejected = dict(logic.rejected)
+        rejected["attitude"] += refused["ATTITUDE"] + refused["ATTITUDE_QUATERNION"]
+        rejected["altitude"] += refused["ALTITUDE"] + refused["GLOBAL_POSITION_INT"]
+        assert rejected["attitude"] > 100 and rejected["altitude"] > 100 and rejected["status"] > 100, (rejected, refused)
     finally:
         tx.close()
         bridge.stop()
@@ -408,3 +411,58 @@ def test_altitude_samples_take_the_freshest_vertical_speed_not_a_stale_gpi():
     _feed(conv, enc.global_position_int_encode(11500, LAT_E7, LON_E7, 898_000, 498_000, 0, 0, 1800, 0), 11.5)
     alt = _gpi(conv, 11.54, 497.0, 18.0)  # a GPI's own vz wins on its own samples
     assert alt.vertical_speed_mps == pytest.approx(-18.0), alt
+
+
+# ------------------------------------------------------------------------------ duplicated / reordered messages
+
+
+def _attitude_at(conv: MavlinkConverter, boot_ms: int, now_s: float) -> bool:
+    """Feed one ATTITUDE stamped ``boot_ms`` received at ``now_s``; True when it became a sample."""
+    enc = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    return bool(_feed(conv, enc.attitude_encode(boot_ms, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0), now_s))
+
+
+def test_repeated_or_backwards_time_boot_ms_is_refused_but_a_reboot_is_not():
+    """The bridge stamps on receipt and ignored time_boot_ms, so a duplicated frame (a MAVLink router on two
+    links, a radio retry) or a re-sent older one looked like new data: one 115 deg roll ATTITUDE repeated
+    for 0.3 s is persistence met on a single measurement. Same type, same or smaller time_boot_ms: refused;
+    a reboot (time since boot that fits into the silence) starts a new timeline; a refusal lasting 1 s
+    (clock step, one corrupt time far ahead) resyncs so a stream is never silenced for good."""
+    conv = MavlinkConverter()
+    assert _attitude_at(conv, 100_000, 10.00)
+    assert not _attitude_at(conv, 100_000, 10.02), "a duplicate (same time_boot_ms) was converted"
+    assert not _attitude_at(conv, 99_980, 10.04), "a reordered older ATTITUDE was converted"
+    assert _attitude_at(conv, 100_060, 10.06)
+    assert conv.time_refused["ATTITUDE"] == 2, conv.time_refused
+    assert _attitude_at(conv, 4_000, 15.0), "a reboot (4 s since boot after 4.94 s of silence) was refused"
+    assert conv.boot_clock.reboots == 1
+    assert _attitude_at(conv, 4_020, 15.02)
+    assert _attitude_at(conv, 4_000_000_000, 15.04)  # one corrupt time far ahead (good CRC) ...
+    refused = [not _attitude_at(conv, 4_040 + 20 * k, 15.06 + 0.02 * k) for k in range(60)]
+    assert all(refused[:50]) and not any(refused[51:]), f"refused for 1 s, then resynced: {refused}"
+    assert conv.boot_clock.resyncs == 1
+
+
+@needs_logs
+def test_the_real_tlogs_re_sent_messages_are_refused():
+    """The real QuadPlane tlog re-delivers older frames at 2.66 s: ATTITUDE 610541 and 610781 ms arrive after
+    611941 ms (every stream jumps back ~1.4 s; not a reboot, the autopilot had been up 611 s). They were
+    converted as fresh data; now every refused ATTITUDE is one whose time_boot_ms was not new."""
+    from chute_recovery.mavlink.tlog import read_tlog
+    from test_mavlink_tlog import TLOG
+
+    parser = mavlink.MAVLink(None)
+    parser.robust_parsing = True
+    conv = MavlinkConverter()
+    newest_ms, expected_refused, accepted_ms = -1, 0, []
+    for t, frame in read_tlog(TLOG):
+        for m in parser.parse_buffer(frame) or []:
+            is_att = m.get_type() == "ATTITUDE" and m.get_srcSystem() == 1 and m.get_srcComponent() == 1
+            if is_att:
+                expected_refused += m.time_boot_ms <= newest_ms
+                newest_ms = max(newest_ms, m.time_boot_ms)
+            accepted_ms += [s.time_boot_ms for s in conv.convert(m, t) if isinstance(s, AttitudeSample)]
+    assert expected_refused >= 2, expected_refused
+    assert conv.time_refused["ATTITUDE"] == expected_refused, (conv.time_refused, expected_refused)
+    assert all(b > a for a, b in zip(accepted_ms, accepted_ms[1:])), "accepted ATTITUDE times strictly increase"
+    assert conv.boot_clock.reboots == 0 and conv.boot_clock.resyncs == 0

@@ -32,6 +32,10 @@ shell copies them one to one. Conventions (MAVLink common.xml field docs):
   mode names from pymavlink's ``mode_string_v10`` (ArduPilot per vehicle type, PX4 main/sub).
 - HIGHRES_IMU (#105): m/s^2 specific force (body FRD), rad/s; load factor n = |a| / g0.
 
+Duplicated and reordered messages (time_boot_ms repeated, or going backwards without a reboot) of the
+types that feed the trigger are refused (``BootClock``); the samples carry time_boot_ms, which the trigger
+checks against the receipt stamps for backlogs.
+
 Only frames from the configured autopilot (``target_system``/``target_component``; component 0
 means any component of that system) are converted; everything else is counted in
 ``GarbageCounters`` and ignored.
@@ -39,6 +43,7 @@ means any component of that system) are converted; everything else is counted in
 
 from __future__ import annotations
 
+import collections
 import math
 from dataclasses import dataclass
 from typing import Any, Union
@@ -63,6 +68,14 @@ TERRAIN_SAME_PLACE_M = 100.0
 EARTH_RADIUS_M = 6_371_000.0  # mean Earth radius (IUGG), for the equirectangular distance
 # time_usec above this is Unix-epoch time, not time since boot (1e15 us = 31.7 years)
 EPOCH_USEC_THRESHOLD = 10**15
+# Autopilot time checks (BootClock): the bridge stamps samples on receipt, so the autopilot's own time is
+# the only evidence of a duplicated or reordered message.
+# A message whose time since boot fits into the silence since the last timed message (+ 1 s of transport and
+# start-up jitter) is from a new boot: ArduPilot and PX4 reset time_boot_ms to 0 on a reboot
+BOOT_REBOOT_SLACK_S = 1.0
+# A message type refused for 1 s in a row starts a new timeline (the autopilot's clock stepped, or one corrupt
+# time far ahead was accepted): a refusal never silences a stream for longer (data_loss needs 5 s)
+BOOT_RESYNC_S = 1.0
 # vehicle heartbeats only: not a GCS, gimbal, ADS-B, onboard computer or parachute (as mavutil)
 _NOT_VEHICLE_TYPES = {
     mavlink.MAV_TYPE_GCS, mavlink.MAV_TYPE_GIMBAL, mavlink.MAV_TYPE_ADSB,
@@ -132,9 +145,56 @@ class VelocitySample:
     source: str = "GLOBAL_POSITION_INT"
 
 
+# messages whose samples feed the trigger and carry the autopilot's time since boot (ALTITUDE: time_usec)
+TIMED_SAMPLE_TYPES = ("ATTITUDE", "ATTITUDE_QUATERNION", "GLOBAL_POSITION_INT", "ALTITUDE")
+
 Sample = Union[AttitudeSample, AltitudeSample, StatusSample, ImuSample, VelocitySample]
 KIND = {AttitudeSample: "attitude", AltitudeSample: "altitude", StatusSample: "status", ImuSample: "imu",
         VelocitySample: "velocity"}
+
+
+class BootClock:
+    """Per message type, refuses a time_boot_ms equal to (duplicate) or below (reordered, re-sent) the last
+    accepted one, unless it is a reboot: the new time since boot fits into the silence since the last
+    accepted timed message (``boot_s <= now - last + BOOT_REBOOT_SLACK_S``; counted in ``reboots``).
+    A type refused for ``BOOT_RESYNC_S`` in a row starts a new timeline (``resyncs``). time_boot_ms 0 is
+    "not provided" and not checked. (Lateness against the autopilot clock is the trigger's check.)
+    """
+
+    def __init__(self) -> None:
+        self.reboots = 0
+        self.resyncs = 0
+        self._restart()
+
+    def _restart(self) -> None:
+        self._last_ms: dict[str, int] = {}  # per message type: last accepted time_boot_ms
+        self._refused_since: dict[str, float] = {}
+        self._last_rx_s = -math.inf
+
+    def check(self, mtype: str, boot_ms: int, now_s: float) -> str | None:
+        """None when ``mtype`` stamped ``boot_ms`` and received at ``now_s`` is new, else why not."""
+        if boot_ms == 0:
+            return None
+        last_ms = self._last_ms.get(mtype)
+        if last_ms is not None and boot_ms < last_ms and boot_ms / 1000.0 <= now_s - self._last_rx_s + BOOT_REBOOT_SLACK_S:
+            self.reboots += 1
+            self._restart()
+            last_ms = None
+        reason = None
+        if last_ms is not None and boot_ms == last_ms:
+            reason = "time_boot_ms repeated (duplicate)"
+        elif last_ms is not None and boot_ms < last_ms:
+            reason = "time_boot_ms went backwards (reordered or re-sent)"
+        if reason is not None:
+            since_s = self._refused_since.setdefault(mtype, now_s)
+            if now_s - since_s < BOOT_RESYNC_S:
+                return reason
+            self.resyncs += 1
+            self._restart()
+        self._refused_since.pop(mtype, None)
+        self._last_ms[mtype] = boot_ms
+        self._last_rx_s = now_s
+        return None
 
 
 def quaternion_to_euler(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
@@ -193,6 +253,8 @@ class MavlinkConverter:
         self._landed_state = 0
         self._last_heartbeat: Any = None
         self._boot_ms: tuple[float, int] | None = None  # (receive time, time_boot_ms) of the latest
+        self.boot_clock = BootClock()
+        self.time_refused: collections.Counter = collections.Counter()  # per message type refused by boot_clock
         self._handlers = {
             "ATTITUDE": self._attitude,
             "ATTITUDE_QUATERNION": self._attitude_quaternion,
@@ -239,6 +301,14 @@ class MavlinkConverter:
             self.garbage.not_converted += 1
             return []
         boot_ms = getattr(msg, "time_boot_ms", None)
+        if mtype == "ALTITUDE" and 0 < msg.time_usec < EPOCH_USEC_THRESHOLD:
+            boot_ms = int(msg.time_usec) // 1000
+        if boot_ms is not None and mtype in TIMED_SAMPLE_TYPES:
+            refused = self.boot_clock.check(mtype, int(boot_ms), now_s)
+            if refused is not None:
+                self.time_refused[mtype] += 1
+                self.garbage.reasons[f"{mtype}: {refused}"[:60]] += 1
+                return []
         if boot_ms is not None:
             self._boot_ms = (now_s, int(boot_ms))
         try:
