@@ -313,10 +313,12 @@ def round_off_rows() -> list[Row]:
     rows.append(Row("round_off_flight", f"in flight ({FLIGHT_SCENARIO}, fire → touchdown): peak tensions under "
                     "g × (1 ± 2e-12)", "a well-conditioned run does not move", "; ".join(parts), "—",
                     "information: the spread of a chaotic run",  True,
-                    "the recovery's slack ↔ taut events after inflation are chaotic: the burnt-out rocket jerked on "
-                    f"the canopy apex (an extraction-line peak that round-off makes {min(ext_vals) / 1e3:.1f} to "
-                    f"{max(ext_vals) / 1e3:.1f} kN, against 19.86 kN), the hard point {100 * hp:.1f} %; a halving "
-                    "change within this spread is not under-resolution"))
+                    "the recovery's slack ↔ taut events are chaotic from early in the inflation on: two runs part "
+                    "in the sling and suspension lines at the UAV as they go slack and snatch (the hard point "
+                    f"{100 * hp:.1f} %), and only later at the burnt-out rocket jerked on the canopy apex (an "
+                    f"extraction-line peak that round-off makes {min(ext_vals) / 1e3:.1f} to "
+                    f"{max(ext_vals) / 1e3:.1f} kN, against 19.86 kN); a halving change within this spread is no "
+                    "evidence of under-resolution"))
     return rows
 
 
