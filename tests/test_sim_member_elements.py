@@ -179,3 +179,21 @@ def test_two_short_links_do_not_keep_each_other_from_being_joined():
     one, _ = Train(scenario_from_dict(_raw("ground_10kg_p20", "extraction_line", 0.01)).members, head_mass_kg=0.806,
                    anchor_mass_kg=0.0, anchor_pinned=True).stable_time_step(0.5, 0.5)
     assert dt >= 0.9 * one, f"both links joined: step {dt * 1e6:.1f} µs vs {one * 1e6:.1f} µs with one 1 cm link"
+
+
+@pytest.mark.parametrize("member, event", [("extraction_line", "extraction_line_out"),
+                                           ("sling", "sling_payout_start")])
+def test_joined_link_pay_out_events_are_those_of_the_link(member, event):
+    """Red-team audit: the joint between a joined link and its neighbour is gone, and the link's event at the joint
+    took the far end of the series element: a 1 cm extraction line was 'out' when the canopy's first element was
+    (0.0333 s, unjoined 0.0273 s in flight) and a 1 cm sling started paying out with the lines' last element
+    (0.5396 s, unjoined 0.5484 s). A 1 cm link pays out in a fraction of a millisecond: its start and end coincide."""
+    def when(s):
+        return {e["name"]: e["t_s"] for e in s["events"]}
+
+    joined = when(_run("uav_300m_35mps", member, 0.01, t_end_s=0.7))
+    apart = when(_run("uav_300m_35mps", member, 0.01, t_end_s=0.7, merge_short_members=False))
+    assert joined[event] == pytest.approx(apart[event], abs=1e-3), f"{event}: joined {joined[event]:.4f} s, " \
+                                                                  f"unjoined {apart[event]:.4f} s"
+    other = {"extraction_line_out": "extraction_line_payout_start", "sling_payout_start": "sling_out"}[event]
+    assert joined[event] == joined[other]

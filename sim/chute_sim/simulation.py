@@ -459,6 +459,12 @@ class Simulation:
             sl = self.train.member_slice(m.name)
             first = rel[sl.start] if sl.start > 0 else s[tr.S_TEXIT]
             last = rel[sl.stop]
+            nb = self.train.merged_members.get(m.name)
+            if nb is not None:  # a joined link pays out in no time at the joint, which is no node any more:
+                if self.train.member_slice(nb).start == sl.start:  # joined to the next member: out as it starts
+                    last = first
+                else:  # joined to the previous member: starts as it is out
+                    first = last
             if first >= 0:
                 ev.append({"t_s": float(first), "name": f"{m.name}_payout_start"})
             if last >= 0:
