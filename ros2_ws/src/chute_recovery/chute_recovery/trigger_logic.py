@@ -19,7 +19,9 @@ Autonomous triggers (each: enable, threshold, persistence) — defaults and thei
 - ``data_loss``: armed and airborne (last status) while neither attitude nor altitude is fresh.
 
 Persistence of the sample-based triggers is measured on message stamps, each clamped to its receipt
-time (a future stamp does not count time not yet lived through): the condition must hold in
+time (a future stamp does not count time not yet lived through) and moved back by its lateness by the
+autopilot's clock (time_boot_ms against the best latency seen: a backlog delivered at once is as old as the
+autopilot says, and refused beyond ``stale_timeout_s``): the condition must hold in
 every accepted sample over at least the persistence time (a data gap longer than
 ``stale_timeout_s`` restarts it), so one stray sample followed by silence can never fire.
 A fire also needs the height above ground inside [``envelope_floor_m``, ``envelope_ceiling_m``];
@@ -60,6 +62,11 @@ ALTITUDE_ABS_MAX_M = 30_000.0  # above any 250 kg UAV's ceiling; below the int16
 ANGLE_TOL_RAD = 1e-6  # float round-off allowed on the +-pi, +-pi/2 bounds
 PERSIST_EPS_S = 1e-9  # round-off on stamp differences (e.g. 15 x 0.02 s != 0.3 s exactly)
 REASONS_KEPT = 10  # length of TriggerStatus.rejection_reasons
+# Autopilot clock (time_boot_ms) against the stamps, for backlogs (see _AutopilotClock):
+CLOCK_DRIFT_S_PER_S = 1e-3  # the latency reference may rise 1 ms/s: two 100 ppm crystals drift <= 0.2 ms/s (5x)
+CLOCK_REBOOT_SLACK_S = 1.0  # time since boot that fits into the silence since the last sample (+ 1 s): a reboot
+CLOCK_RESYNC_S = 1.0  # samples refused as late for 1 s in a row: the latency changed for good, follow it
+CLOCK_LATE_PLAUSIBLE_S = 10.0  # later than this is another clock (reboot, other time base), not a link queue
 TICK_RATE_HZ = 50.0  # clock-driven decisions (data loss) per second: the trigger node's default, and offline replay's
 
 TRIGGERS = ("loss_of_control", "tumble", "free_fall", "sink_rate", "data_loss")  # order = fire priority
@@ -377,6 +384,58 @@ class _Persistence:
         return self.active(now_s, fresh_s) and self.last_s - self.first_s >= persist_s - PERSIST_EPS_S
 
 
+class _AutopilotClock:
+    """How late a sample is by the autopilot's own time: ``(stamp - boot_s) - min(stamp - boot_s)``.
+
+    Stamps are receipt times (the bridge), so a backlog (a stalled link delivering its queue, a queue growing
+    on a slow radio) looks fresh by its stamp; the offset stamp - time_boot_ms is the link latency plus a
+    constant, and its minimum the best latency seen. Lateness above it is the sample's extra age. The
+    minimum may rise by ``CLOCK_DRIFT_S_PER_S`` (crystal drift). A new timeline (lateness 0) starts on the
+    first sample, on a reboot (time_boot_ms below the last and fitting into the silence since it +
+    ``CLOCK_REBOOT_SLACK_S``), on a lateness beyond ``CLOCK_LATE_PLAUSIBLE_S`` (another clock: a reboot,
+    a source with another time base, a corrupt time far ahead), and by ``resync`` (a lateness lasting
+    ``CLOCK_RESYNC_S``). time_boot_ms 0 (not provided) is never late.
+    """
+
+    def __init__(self) -> None:
+        self._ref: tuple[float, float] | None = None  # (smallest stamp - boot_s, stamp when seen)
+        self._last: tuple[float, float] = (-math.inf, -math.inf)  # (stamp, largest boot_s) accepted
+        self.late_since_s: float | None = None  # first refusal of the current run of late samples
+        self.new_timelines = 0
+
+    def _reference_s(self, stamp_s: float) -> float:
+        offset_s, at_s = self._ref
+        return offset_s + CLOCK_DRIFT_S_PER_S * max(0.0, stamp_s - at_s)
+
+    def _new_timeline(self, stamp_s: float, boot_s: float) -> bool:
+        if self._ref is None:
+            return True
+        last_stamp_s, last_boot_s = self._last
+        reboot = boot_s < last_boot_s and boot_s <= stamp_s - last_stamp_s + CLOCK_REBOOT_SLACK_S
+        return reboot or stamp_s - boot_s - self._reference_s(stamp_s) > CLOCK_LATE_PLAUSIBLE_S
+
+    def lateness_s(self, stamp_s: float, boot_ms: int) -> float:
+        """Extra age (s, >= 0) of a sample stamped ``stamp_s`` carrying ``boot_ms``."""
+        boot_s = boot_ms / 1000.0
+        if not boot_ms or self._new_timeline(stamp_s, boot_s):
+            return 0.0
+        return max(0.0, stamp_s - boot_s - self._reference_s(stamp_s))
+
+    def accept(self, stamp_s: float, boot_ms: int, resync: bool = False) -> None:
+        """Note an accepted sample (``resync``: it defines the new best latency)."""
+        self.late_since_s = None
+        if not boot_ms:
+            return
+        boot_s = boot_ms / 1000.0
+        if resync or self._new_timeline(stamp_s, boot_s):
+            self.new_timelines += 1
+            self._ref, self._last = (stamp_s - boot_s, stamp_s), (stamp_s, boot_s)
+            return
+        if stamp_s - boot_s < self._reference_s(stamp_s):
+            self._ref = (stamp_s - boot_s, stamp_s)
+        self._last = (stamp_s, max(boot_s, self._last[1]))
+
+
 def _finite(x: Any) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
@@ -410,6 +469,7 @@ class TriggerLogic:
         self._vz_window: deque[tuple[float, float]] = deque()
         self._airborne_since_s: float | None = None
         self._period_ema = {"attitude": math.nan, "altitude": math.nan}
+        self._clock = _AutopilotClock()  # attitude and altitude come from one autopilot clock
         self._last_status_key: tuple | None = None
 
     # -- parameters -------------------------------------------------------------------------
@@ -453,16 +513,16 @@ class TriggerLogic:
                     if abs(getattr(msg, name)) > p.attitude_rate_max_radps:
                         bad = f"{name}={getattr(msg, name)} beyond attitude_rate_max_radps={p.attitude_rate_max_radps:.3f}"
                         break
+        if bad is None:
+            msg, bad = self._aged(msg, now_s)
         if bad is not None:
             return self._reject("attitude", bad, now_s)
-        self._accept("attitude", msg.stamp_s)
         self._att = msg
         gap = p.stale_timeout_s
         loc = abs(msg.roll_rad) > p.loc_roll_max_rad or abs(msg.pitch_rad) > p.loc_pitch_max_rad
         rate = math.sqrt(msg.rollspeed_radps**2 + msg.pitchspeed_radps**2 + msg.yawspeed_radps**2)
-        t_vouched = self._vouched_stamp(msg.stamp_s, now_s)
-        self._persist["loss_of_control"].update(loc, t_vouched, gap)
-        self._persist["tumble"].update(rate > p.tumble_rate_max_radps, t_vouched, gap)
+        self._persist["loss_of_control"].update(loc, msg.stamp_s, gap)
+        self._persist["tumble"].update(rate > p.tumble_rate_max_radps, msg.stamp_s, gap)
         return self._decide(now_s, "attitude")
 
     def on_altitude(self, msg: AltitudeInput, now_s: float) -> Decision:
@@ -489,14 +549,14 @@ class TriggerLogic:
         if bad is None and not any(math.isfinite(getattr(msg, n)) for n in
                                    ("bottom_clearance_m", "altitude_terrain_m", "altitude_relative_m")):
             bad = "no height: bottom_clearance_m, altitude_terrain_m and altitude_relative_m all NaN"
+        if bad is None:
+            msg, bad = self._aged(msg, now_s)
         if bad is not None:
             return self._reject("altitude", bad, now_s)
-        self._accept("altitude", msg.stamp_s)
         self._alt = msg
-        t_vouched = self._vouched_stamp(msg.stamp_s, now_s)
-        self._persist["sink_rate"].update(-msg.vertical_speed_mps > p.sink_rate_max_mps, t_vouched,
+        self._persist["sink_rate"].update(-msg.vertical_speed_mps > p.sink_rate_max_mps, msg.stamp_s,
                                           p.stale_timeout_s)
-        self._persist["free_fall"].update(self._free_fall_sample(msg), t_vouched, p.stale_timeout_s)
+        self._persist["free_fall"].update(self._free_fall_sample(msg), msg.stamp_s, p.stale_timeout_s)
         return self._decide(now_s, "altitude")
 
     def on_status(self, msg: StatusInput, now_s: float) -> Decision:
@@ -575,14 +635,31 @@ class TriggerLogic:
             self._now = float(now_s)
         return self._now
 
-    @staticmethod
-    def _vouched_stamp(stamp_s: float, now_s: float) -> float:
-        """The time persistence counts a sample at: its stamp, but never later than its receipt ``now_s``.
+    def _aged(self, msg: Any, now_s: float) -> tuple[Any, str | None]:
+        """``msg`` (stamp checked) re-stamped at the time the trigger can vouch for, or the reason it is too old.
 
-        A stamp up to ``max_future_s`` ahead is accepted (clock skew), but time the trigger has not yet
-        lived through is not evidence that a condition held: two samples stamped 1.02 and 1.32 s and
-        received at 1.02 and 1.12 s are 0.1 s of observation, not 0.3 s."""
-        return min(stamp_s, now_s)
+        The stamp is clamped to the receipt time ``now_s``: a stamp up to ``max_future_s`` ahead is accepted
+        (clock skew), but time not yet lived through is no evidence that a condition held (two samples stamped
+        1.02 and 1.32 s, received at 1.02 and 1.12 s, are 0.1 s of observation). It is then moved back by the
+        sample's lateness by the autopilot's clock (``_AutopilotClock``): a backlog's samples are as old as
+        the autopilot says, so one older than ``stale_timeout_s`` is refused, and persistence, the free-fall
+        slope and the height's age run on the autopilot's time. Order checks keep the original stamps."""
+        kind = "attitude" if isinstance(msg, AttitudeInput) else "altitude"
+        late_s = self._clock.lateness_s(msg.stamp_s, msg.time_boot_ms)
+        age_s = max(0.0, now_s - msg.stamp_s) + late_s
+        if age_s > self.params.stale_timeout_s:
+            clock = self._clock
+            if clock.late_since_s is None:
+                clock.late_since_s = now_s
+            if now_s - clock.late_since_s < CLOCK_RESYNC_S:
+                return msg, (f"late by time_boot_ms: {late_s:.3f} s behind the best latency, {age_s:.3f} s old "
+                             f"(limit stale_timeout_s={self.params.stale_timeout_s}; backlog)")
+            clock.accept(msg.stamp_s, msg.time_boot_ms, resync=True)  # the latency changed for good
+            late_s = 0.0
+        else:
+            self._clock.accept(msg.stamp_s, msg.time_boot_ms)
+        self._accept(kind, msg.stamp_s)
+        return replace(msg, stamp_s=min(msg.stamp_s, now_s) - late_s), None
 
     def _status_timeout(self) -> float:
         return max(3.0, 3.0 * self.params.stale_timeout_s)
