@@ -466,3 +466,27 @@ def test_the_real_tlogs_re_sent_messages_are_refused():
     assert conv.time_refused["ATTITUDE"] == expected_refused, (conv.time_refused, expected_refused)
     assert all(b > a for a, b in zip(accepted_ms, accepted_ms[1:])), "accepted ATTITUDE times strictly increase"
     assert conv.boot_clock.reboots == 0 and conv.boot_clock.resyncs == 0
+
+
+# ------------------------------------------------------------------------------ saturated rangefinder
+
+
+def test_a_saturated_bottom_clearance_is_no_height():
+    """MAVLink ALTITUDE.bottom_clearance 'generally should max out at the maximum range of e.g. the laser
+    altimeter', and the trigger ranks it first: a vehicle at 1000 m above home with a 40 m downward lidar
+    reported 40 m and was held below the 150 m floor - no fire anywhere in the envelope. A clearance at the
+    max range of a fresh downward DISTANCE_SENSOR is unknown now (relative_home decides); one below it is a
+    height as before."""
+    enc = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    conv = MavlinkConverter()
+    _gpi(conv, 10.0, 1000.0, 0.0)
+    _feed(conv, enc.distance_sensor_encode(10_010, 20, 4000, 4000, 0, 0, 25, 0), 10.01)  # 0.2-40 m, at max
+    [s] = _feed(conv, enc.altitude_encode(10_020_000, 1400.0, 1400.0, 1000.0, 1000.0, float("nan"), 40.0), 10.02)
+    assert math.isnan(s.bottom_clearance_m), f"clearance {s.bottom_clearance_m} m at the lidar's 40 m max range"
+    logic = tl.TriggerLogic()
+    logic.on_status(tl.StatusInput(10.02, armed=True, landed_state=2), 10.02)
+    d = logic.on_altitude(tl.input_from(tl.AltitudeInput, s, 10.02), 10.02)
+    assert d.status.height_source == "relative_home" and "below_floor" not in d.status.inhibit_reasons, d.status
+    _feed(conv, enc.distance_sensor_encode(10_030, 20, 4000, 3550, 0, 0, 25, 0), 10.03)  # in range again
+    [s2] = _feed(conv, enc.altitude_encode(10_040_000, 1400.0, 1400.0, 1000.0, 1000.0, float("nan"), 35.5), 10.04)
+    assert s2.bottom_clearance_m == pytest.approx(35.5), "a clearance inside the range is the height"

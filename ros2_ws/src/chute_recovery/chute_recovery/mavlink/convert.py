@@ -21,6 +21,12 @@ shell copies them one to one. Conventions (MAVLink common.xml field docs):
   vy/100, -vz/100 (cm/s NED -> m/s, up positive), with groundspeed/airspeed of a fresh VFR_HUD
   merged in (NaN otherwise). A VFR_HUD while no #33 is fresh gives a velocity sample with
   north/east NaN, up = climb, and its two speeds (airspeed then stands in for ground speed).
+- DISTANCE_SENSOR (#132), downward (orientation MAV_SENSOR_ROTATION_PITCH_270): max_distance cm. The
+  ALTITUDE spec says bottom_clearance "generally should max out at the maximum range of e.g. the laser
+  altimeter": a clearance within ``SATURATED_FRACTION`` of a fresh downward sensor's max range (or while
+  that sensor reads at/over it) is only a lower bound, so it is unknown (NaN) and the trigger's next
+  height source (terrain, relative_home) decides; else a 40 m lidar would hold a vehicle at 1000 m
+  below the 150 m floor for good. (PX4 sends dist_bottom of its terrain estimate, NaN when invalid.)
 - TERRAIN_REPORT (#136, ArduPilot): current_height m above the terrain at the report's lat/lon
   when terrain data is loaded (spacing > 0 and pending == 0) -> altitude_terrain_m (ArduPilot sends
   no ALTITUDE). ArduPilot computes it as height above home + (home terrain - terrain there) and
@@ -65,6 +71,10 @@ FIELD_FRESH_S = 1.5
 # A TERRAIN_REPORT this far from the vehicle's position is about another place: ArduPilot's default
 # TERRAIN_SPACING grid is 100 m, and the vehicle moves < 75 m in FIELD_FRESH_S at 50 m/s.
 TERRAIN_SAME_PLACE_M = 100.0
+# A bottom clearance at >= 99 % of the downward rangefinder's max range is taken as saturated (the spec's
+# "max out at the maximum range"; 1 % covers cm rounding of max_distance and float noise)
+SATURATED_FRACTION = 0.99
+MAV_SENSOR_ROTATION_PITCH_270 = 25  # MAVLink MAV_SENSOR_ORIENTATION: facing down
 EARTH_RADIUS_M = 6_371_000.0  # mean Earth radius (IUGG), for the equirectangular distance
 # time_usec above this is Unix-epoch time, not time since boot (1e15 us = 31.7 years)
 EPOCH_USEC_THRESHOLD = 10**15
@@ -250,6 +260,7 @@ class MavlinkConverter:
         self._alt: tuple[float, Any] | None = None
         self._hud: tuple[float, Any] | None = None
         self._terrain: tuple[float, float] | None = None
+        self._rangefinder: tuple[float, tuple[float, bool]] | None = None  # (receipt, (max m, at/over max))
         self._landed_state = 0
         self._last_heartbeat: Any = None
         self._boot_ms: tuple[float, int] | None = None  # (receive time, time_boot_ms) of the latest
@@ -262,6 +273,7 @@ class MavlinkConverter:
             "ALTITUDE": self._altitude,
             "VFR_HUD": self._vfr_hud,
             "TERRAIN_REPORT": self._terrain_report,
+            "DISTANCE_SENSOR": self._distance_sensor,
             "HEARTBEAT": self._heartbeat,
             "EXTENDED_SYS_STATE": self._extended_sys_state,
             "HIGHRES_IMU": self._highres_imu,
@@ -357,10 +369,12 @@ class MavlinkConverter:
         offset_m = self._fresh(self._terrain, now_s)  # home terrain - terrain under the vehicle
         return NAN if offset_m is None else relative_m + offset_m
 
-    @staticmethod
-    def _clearance_m(alt: Any, shift_m: float) -> float:
+    def _clearance_m(self, alt: Any, shift_m: float, now_s: float) -> float:
         if alt is None or not math.isfinite(alt.bottom_clearance) or alt.bottom_clearance < 0:
             return NAN
+        rangefinder = self._fresh(self._rangefinder, now_s)
+        if rangefinder is not None and (rangefinder[1] or alt.bottom_clearance >= SATURATED_FRACTION * rangefinder[0]):
+            return NAN  # saturated: "at least the max range" is no height
         clearance_m = float(alt.bottom_clearance) + shift_m
         return max(0.0, clearance_m) if math.isfinite(clearance_m) else NAN
 
@@ -405,7 +419,7 @@ class MavlinkConverter:
             altitude_local_m=float(alt.altitude_local) if alt is not None else NAN,
             altitude_relative_m=relative,
             altitude_terrain_m=self._terrain_m(alt, relative, shift_m, now_s),
-            bottom_clearance_m=self._clearance_m(alt, shift_m),
+            bottom_clearance_m=self._clearance_m(alt, shift_m, now_s),
             vertical_speed_mps=self._vertical_speed(now_s),
             source=source,
         )
@@ -459,6 +473,11 @@ class MavlinkConverter:
         if msg.spacing > 0 and msg.pending == 0 and math.isfinite(msg.current_height) and gpi is not None \
                 and distance_m(gpi.lat, gpi.lon, msg.lat, msg.lon) <= TERRAIN_SAME_PLACE_M:
             self._terrain = (now_s, float(msg.current_height) - gpi.relative_alt / 1000.0)
+        return []
+
+    def _distance_sensor(self, msg: Any, now_s: float) -> list[Sample]:
+        if msg.orientation == MAV_SENSOR_ROTATION_PITCH_270 and msg.max_distance > 0:
+            self._rangefinder = (now_s, (msg.max_distance / 100.0, msg.current_distance >= msg.max_distance))
         return []
 
     def _heartbeat(self, msg: Any, now_s: float) -> list[Sample]:
