@@ -168,3 +168,13 @@ def test_a_lasting_latency_is_followed_after_one_second_not_a_data_loss():
     assert refused_at and refused_at[0] == pytest.approx(1.82) and refused_at[-1] < 1.82 + 1.0 + 1e-9, refused_at
     assert first_fire(decisions) is None
     assert decisions[-1].status.attitude_fresh and decisions[-1].accepted
+
+
+def test_a_terrain_lapse_is_visible_in_the_status_at_once():
+    """When terrain data lapses the height falls back to relative_home; that must not be silent: the status
+    names the source and the change of source is a status change (published at once, not at 2 Hz)."""
+    logic = flying(h=400.0)
+    d = logic.on_altitude(alt(0.02, h=400.0, terrain=250.0), 0.02)
+    assert d.status.height_source == "terrain" and d.status.height_agl_m == pytest.approx(250.0), d.status
+    d = logic.on_altitude(alt(0.04, h=400.0), 0.04)
+    assert d.status_changed and d.status.height_source == "relative_home", d.status
