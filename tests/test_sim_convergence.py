@@ -127,3 +127,31 @@ def test_round_off_check_tells_a_chaotic_quantity_from_a_steady_one():
     assert rep["changes"]["chaotic"]["perturbed"] == [1.0, 1.0, 1.0, 2.0]
     (line,) = cv.unconverged_messages({"round_off": rep})
     assert line.startswith("round_off: chaotic changed 100.0 %") and "sensitive to round-off" in line, line
+
+
+def test_round_off_tells_a_peak_that_changes_event_from_one_that_moves():
+    """Red-team audit: in the recovery the extraction line's largest peak is the 0.082 s pay-out peak (3418 N) in four
+    of the five runs and a late snatch (8702 N at 2.543 s) in one; check_round_off called that 154.6 % 'sensitive to
+    round-off ... so a refinement change of that size is not evidence of under-resolution', which excused the 20.9 %
+    element-halving change of the pay-out peak — a peak round-off does not move. The report now has the peak times,
+    and the note says when the largest peak is another event, and how far the default event itself moved."""
+    from chute_sim.scenario import builtin_scenario_path, load_scenario
+
+    sc = load_scenario(builtin_scenario_path("ground_10kg_p20"))
+    g0 = sc.environment["gravity_mps2"]
+
+    def run(s):
+        k = round((s.environment["gravity_mps2"] / g0 - 1.0) * 1e12)
+        late = k == 2
+        return {"peak_tension_n": {"el": 8702.0 if late else 3418.0, "hp": 46520.0 * (1.0 + 0.03 * k)},
+                "t_peak_tension_s": {"el": 2.543 if late else 0.082, "hp": 2.174 + 0.005 * k}}, None
+
+    default = {"peak_tension_n": {"el": 3418.0, "hp": 46520.0}, "t_peak_tension_s": {"el": 0.082, "hp": 2.174}}
+    rep = cv.check_round_off(sc, default, run, {"peak_tension_n.el": 0.05, "peak_tension_n.hp": 0.05})
+    el, hp = rep["changes"]["peak_tension_n.el"], rep["changes"]["peak_tension_n.hp"]
+    assert el["t_perturbed_s"] == [0.082, 0.082, 0.082, 2.543] and el["same_event_relative_change"] == 0.0
+    assert hp["same_event_relative_change"] == pytest.approx(0.06)
+    lines = dict(zip(rep["not_converged"], cv.unconverged_messages(rep)))
+    assert "another event" in lines["peak_tension_n.el"] and "1 of 4" in lines["peak_tension_n.el"], lines
+    assert "not evidence of under-resolution" not in lines["peak_tension_n.el"], lines
+    assert "not evidence of under-resolution" in lines["peak_tension_n.hp"], lines

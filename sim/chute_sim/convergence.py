@@ -106,6 +106,13 @@ def check_refinements(scenario: Scenario, summary: Mapping[str, Any], run: Runne
 #: uncertainty of g (and of every other input) and a few thousand ulps of it: a well-conditioned peak does not move.
 ROUND_OFF_REL = 1.0e-12
 ROUND_OFF_STEPS = (-2, -1, 1, 2)
+#: A peak of a summary section and the section with its time (the round-off report tells a peak that moves from
+#: one whose run now peaks at another event).
+PEAK_TIME_PATHS = {"peak_tension_n": "t_peak_tension_s", "deployment_peak_tension_n": "t_deployment_peak_tension_s",
+                   "payout_peak_tension_n": "t_payout_peak_tension_s"}
+#: Two peaks this close in time are the same event (our choice: below the line-ringing period, 0.05–0.3 s, that
+#: separates successive snatches; under round-off the recovery's opening-shock peak shifts by ≤ 0.02 s).
+SAME_EVENT_S = 0.05
 
 
 def with_gravity_scaled(scenario: Scenario, factor: float) -> Scenario:
@@ -124,12 +131,16 @@ def check_round_off(scenario: Scenario, summary: Mapping[str, Any], run: Runner,
     A peak that moves by more than its limit under such a change is not decided by the model's inputs
     but by which side of a slack ↔ taut switch round-off lands on (chaotic dynamics, e.g. a burnt-out
     rocket jerked about on the canopy apex during inflation): an element- or step-halving change of the
-    same size is then no evidence of under-resolution. The report has the shape of
+    same size is then no evidence of under-resolution — unless the perturbed runs peak at another event
+    (a later snatch outgrowing the default's peak): then it is which event is the largest that is chaotic,
+    and the default event may still be steady and under-resolved. For peaks the report has their times
+    (``t_default_s``, ``t_perturbed_s``) and ``same_event_relative_change``, the largest change over the runs
+    whose peak is within :data:`SAME_EVENT_S` of the default's. The report has the shape of
     :func:`compare_summaries` (``not_converged`` = the sensitive quantities) plus ``perturbation``.
     """
     factors = [1.0 + k * rel for k in steps]
-    reports = [compare_summaries(run(with_gravity_scaled(scenario, f))[0], summary, limits, ("perturbed", "default"))
-               for f in factors]
+    runs = [run(with_gravity_scaled(scenario, f))[0] for f in factors]
+    reports = [compare_summaries(r, summary, limits, ("perturbed", "default")) for r in runs]
     changes: dict[str, dict[str, Any]] = {}
     for path, limit in limits.items():
         values = [r["changes"][path]["perturbed"] for r in reports]
@@ -137,6 +148,14 @@ def check_round_off(scenario: Scenario, summary: Mapping[str, Any], run: Runner,
         known = [x for x in rcs if x is not None]
         changes[path] = {"default": reports[0]["changes"][path]["default"], "perturbed": values,
                          "relative_change": max(known) if known else None, "limit": limit}
+        tpath = PEAK_TIME_PATHS.get(path.split(".")[0])
+        if tpath is not None:  # a peak: when it happens, and how far it moves in the runs where it is the same event
+            t0 = summary_value(summary, f"{tpath}.{path.split('.', 1)[1]}")
+            ts = [summary_value(r, f"{tpath}.{path.split('.', 1)[1]}") for r in runs]
+            same = [rc for rc, t in zip(rcs, ts) if rc is not None and t is not None and t0 is not None
+                    and abs(t - t0) <= SAME_EVENT_S]
+            changes[path].update({"t_default_s": t0, "t_perturbed_s": ts,
+                                  "same_event_relative_change": max(same) if same else None})
     missed = [p for p, c in changes.items()
               if c["limit"] is not None and c["relative_change"] is not None and not c["relative_change"] < c["limit"]]
     return {"changes": changes, "not_converged": missed, "converged": not missed,
@@ -168,7 +187,16 @@ def unconverged_messages(report: Mapping[str, Any], prefix: str = "") -> list[st
         if "perturbation" in report:
             p = report["perturbation"]
             rel = max(abs(f - 1.0) for f in p["factors"])
-            line += (f" under {p['field']} × (1 ± {rel:.0e}): sensitive to round-off (chaotic), so a refinement "
-                     "change of that size is not evidence of under-resolution")
+            line += f" under {p['field']} × (1 ± {rel:.0e}): sensitive to round-off (chaotic)"
+            t0, ts = c.get("t_default_s"), c.get("t_perturbed_s") or []
+            moved = [t for t in ts if t is not None and t0 is not None and abs(t - t0) > SAME_EVENT_S]
+            if moved:
+                same = c.get("same_event_relative_change")
+                line += (f": in {len(moved)} of {len(ts)} runs the largest peak is another event (at {moved[0]:.3f} s;"
+                         f" default {t0:.3f} s), so which event is the largest is chaotic; the default event "
+                         + ("itself" if same is None else f"moves {100 * same:.1f} % where it stays the largest, and")
+                         + " may still be under-resolved")
+            else:
+                line += ", so a refinement change of that size is not evidence of under-resolution"
         out.append(line)
     return out

@@ -332,8 +332,16 @@ def flight_halving_rows(name: str = FLIGHT_SCENARIO, key: str = "flight_halving"
     rows = []
     for k in TENSION_KEYS:
         c = rep["changes"][f"peak_tension_n.{k}"]
-        ro = spread[f"peak_tension_n.{k}"]["relative_change"]
-        note = f"round-off spread {100 * ro:.1f} % (row 'peak tensions under g × (1 ± 2e-12)')"
+        roc = spread[f"peak_tension_n.{k}"]
+        t0 = roc["t_default_s"]
+        moved = [t for t in roc["t_perturbed_s"] if t is not None and abs(t - t0) > convergence.SAME_EVENT_S]
+        note = f"round-off spread {100 * roc['relative_change']:.1f} %"
+        if moved:  # the largest peak is another event in some runs: the default one's own spread is what matters here
+            same = roc["same_event_relative_change"]
+            note += (f" (in {len(moved)} of {len(roc['t_perturbed_s'])} runs another event is the largest, at "
+                     f"{moved[0]:.3f} s; the {t0:.3f} s peak itself moves "
+                     + ("—" if same is None else f"{100 * same:.1f} %") + ")")
+        note += " (row 'peak tensions under g × (1 ± 2e-12)')"
         rows.append(Row(f"{key}_{k}", f"in flight ({name}, {label}): halving the element length: peak tension {k}",
                         "change < 5 %",
                         f"{c['default']:.0f} N at {study[1.0]['t_peak_tension_s'][k]:.3f} s → {c['fine']:.0f} N at "
