@@ -126,6 +126,12 @@ def _interp_uniform(x0, dx, ys, x):
     return ys[i] * (1.0 - a) + ys[i + 1] * a
 
 
+@njit(cache=True)  # no fastmath: under advance_kernel's flags LLVM dropped np.isfinite of a freshly computed value
+def _node_position_finite(nodes, i):
+    """Node ``i``'s x and z are finite (read back from the array, compared as ordered: NaN and ±inf fail)."""
+    return abs(nodes[i, NX]) <= 1.7976931348623157e308 and abs(nodes[i, NZ]) <= 1.7976931348623157e308
+
+
 @njit(cache=True)
 def _axial_added_mass_acc(fx, fz, m, ma, ux, uz):
     """Acceleration under (fx, fz) with mass matrix ``m I + m_a û ûᵀ`` (û: unit canopy axis).
@@ -507,7 +513,7 @@ def advance_kernel(nodes, elems, sc, cs, cf, thrust_f, head_mass, rho_v, peaks, 
                 continue
             nodes[i, NX] += nodes[i, NVX] * dt
             nodes[i, NZ] += nodes[i, NVZ] * dt
-            if not np.isfinite(nodes[i, NX] + nodes[i, NZ] + nodes[i, NVX] + nodes[i, NVZ]):  # NaN/inf propagate
+            if not _node_position_finite(nodes, i):  # NaN/inf propagate (a velocity's reaches x, z in this drift)
                 sc[S_NAN] = 1.0
         if in_tube:
             rx = nodes[0, NX] - nodes[a_i, NX]
