@@ -197,3 +197,22 @@ def test_joined_link_pay_out_events_are_those_of_the_link(member, event):
                                                                   f"unjoined {apart[event]:.4f} s"
     other = {"extraction_line_out": "extraction_line_payout_start", "sling_payout_start": "sling_out"}[event]
     assert joined[event] == joined[other]
+
+
+def test_series_damping_is_the_dashpots_seen_through_the_springs():
+    """Two equal halves give back their C; an undamped, far stiffer link leaves the neighbour's damping (the plain
+    series of dashpots, 1/c = Σ l/C, gave 0 there; found by a red-team audit)."""
+    from chute_sim.member_elements import MemberElements, join_in_series
+
+    def block(l0, ea, c):
+        return MemberElements("m", ["m"], [l0], [0.01], [1], [ea], [None], [c], [0.0], [0.0], [0.0])
+
+    half = block(0.25, 2.0e4, 0.0465)
+    assert join_in_series(half, 0, half, 0, "m+m")["damping_ns"] == pytest.approx(0.0465, rel=1e-12)
+    stiff_undamped = block(0.01, 4.0e5, 0.0)
+    canopy = block(0.25, 2.0e4, 0.0465)
+    c = join_in_series(stiff_undamped, 0, canopy, 0, "e+c")["damping_ns"]
+    k_link, k_c = 4.0e5 / 0.01, 2.0e4 / 0.25
+    k = 1 / (1 / k_link + 1 / k_c)
+    want = 0.26 * 0.0465 / 0.25 * (k / k_c) ** 2
+    assert c == pytest.approx(want, rel=1e-12) and c > 0.9 * 0.0465, c

@@ -9,8 +9,9 @@ at the rocket holds it at 18 µs where the rest of the train needs 61 µs. Such 
 less than one step, so at the resolved time scales it is quasi-static: :func:`merge_short_member_blocks`
 joins it in series with the neighbouring element through a massless joint (its mass split between the two
 outer nodes). The joined element carries the force both parts carry, with
-:func:`chute_sim.materials.series_curve` as its force–strain curve (elongations add), the dashpots in series
-(``1/c = Σ l_p / C_p``), the drag of both, and the length-weighted pay-out resistance. It is listed under
+:func:`chute_sim.materials.series_curve` as its force–strain curve (elongations add), the dashpots
+seen through the springs (``c = Σ (C_p/l_p)(k/k_p)²``), the drag of both, and the length-weighted
+pay-out resistance. It is listed under
 both members' names in chain order (``"suspension_lines+sling"``, :func:`joined_element_name`: what the ROS
 loads node reads) and belongs to both members' element ranges, so both report its tension.
 """
@@ -151,8 +152,13 @@ def join_in_series(a: MemberElements, ea: int, b: MemberElements, eb: int, name:
     docstring): one 'line' carrying the total force along :func:`series_curve`."""
     la, lb = a.l0_m[ea], b.l0_m[eb]
     curve = series_curve([(la, _total_force_curve(a, ea)), (lb, _total_force_curve(b, eb))])
-    ca, cb = a.damping_ns[ea], b.damping_ns[eb]
-    damping = (la + lb) / (la / ca + lb / cb) if ca > 0.0 and cb > 0.0 else 0.0
+    # dashpots seen through the springs: at the step's time scales each part stretches by its share of the
+    # compliance, v_p = v k/k_p, so the power Σ c_p v_p² is that of c = Σ c_p (k/k_p)², c_p = C_p/l_p
+    # (N·s/m), k = 1/Σ(1/k_p) at the largest tangent stiffness; two equal halves give back their C, and an
+    # undamped stiff link leaves the neighbour's damping (a plain series of dashpots would give 0 there)
+    ka, kb = _max_stiffness_n_m(a, ea), _max_stiffness_n_m(b, eb)
+    k = 1.0 / (1.0 / ka + 1.0 / kb)
+    damping = (la + lb) * (a.damping_ns[ea] / la * (k / ka) ** 2 + b.damping_ns[eb] / lb * (k / kb) ** 2)
     return {"element_names": name, "l0_m": la + lb, "mass_kg": a.mass_kg[ea] + b.mass_kg[eb], "n_lines": 1,
             "ea_n": curve.secant_ea_n(0.0), "curves": curve, "damping_ns": damping,
             "payout_resistance_n": (la * a.payout_resistance_n[ea] + lb * b.payout_resistance_n[eb]) / (la + lb),
