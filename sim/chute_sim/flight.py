@@ -138,11 +138,17 @@ class FlightConfig:
         _check_keys("flight", data, cls)
         manoeuvres = []
         for i, m in enumerate(data.pop("manoeuvres", None) or []):
-            _check_keys(f"flight.manoeuvres[{i}]", m, Manoeuvre)
+            where = f"flight.manoeuvres[{i}]"
+            _check_keys(where, m, Manoeuvre)
             man = Manoeuvre(**m)
-            _check_types(f"flight.manoeuvres[{i}]", man)
+            _check_types(where, man)
             if man.kind not in MANOEUVRE_KINDS:
-                raise ValueError(f"flight.manoeuvres[{i}].kind={man.kind!r} not one of {MANOEUVRE_KINDS}")
+                raise ValueError(f"{where}.kind={man.kind!r} not one of {MANOEUVRE_KINDS}")
+            # the target of the manoeuvre's kind is required (NaN default = not given); the others may stay NaN
+            unused = {"turn": ("height_m", "speed_mps"), "altitude": ("speed_mps",), "speed": ("height_m",)}
+            _check_finite(where, man, unused[man.kind])
+            _check_positive(where, man, {"turn": (), "altitude": ("rate_mps",), "speed": ("speed_mps",)}[man.kind])
+            _check_positive(where, man, ("duration_s",), strict=False)
             manoeuvres.append(man)
         failure = data.pop("failure", None)
         if failure is not None:
@@ -151,15 +157,15 @@ class FlightConfig:
             _check_types("flight.failure", failure)
             if failure.kind not in FAILURE_KINDS:
                 raise ValueError(f"flight.failure.kind={failure.kind!r} not one of {FAILURE_KINDS}")
+            # a NaN time never fails (t >= NaN is False); a time constant <= 0 divides by zero or diverges
+            _check_finite("flight.failure", failure)
+            _check_positive("flight.failure", failure, ("loc_roll_tau_s", "loc_pitch_tau_s", "ff_pitch_tau_s"))
+            _check_positive("flight.failure", failure, ("glide_s",), strict=False)
         cfg = cls(**data, manoeuvres=manoeuvres, failure=failure)
         _check_types("flight", cfg)
-        for f in fields(cfg):
-            v = getattr(cfg, f.name)
-            if isinstance(v, float) and f.name != "terrain_amsl_m" and not math.isfinite(v):
-                raise ValueError(f"flight.{f.name}={v} must be finite")
-        for name in ("mass_kg", "wing_area_m2", "span_m", "cl_max", "cl_alpha_per_rad", "dt_s", "speed_mps"):
-            if getattr(cfg, name) <= 0:
-                raise ValueError(f"flight.{name}={getattr(cfg, name)} must be > 0")
+        _check_finite("flight", cfg, ("terrain_amsl_m",))
+        _check_positive("flight", cfg, ("mass_kg", "wing_area_m2", "span_m", "cl_max", "cl_alpha_per_rad", "dt_s",
+                                        "speed_mps"))
         return cfg
 
     def to_dict(self) -> dict[str, Any]:
@@ -181,6 +187,22 @@ def _check_types(where: str, obj: Any) -> None:
             raise ValueError(f"{where}.{f.name}={v!r} must be true or false")
         elif kind == "str" and not isinstance(v, str):
             raise ValueError(f"{where}.{f.name}={v!r} must be a string")
+
+
+def _check_finite(where: str, obj: Any, skip: tuple[str, ...] = ()) -> None:
+    """Every float field of ``obj`` but ``skip`` is finite (NaN compares false: a NaN start time never starts)."""
+    for f in fields(obj):
+        v = getattr(obj, f.name)
+        if f.name not in skip and isinstance(v, float) and not math.isfinite(v):
+            raise ValueError(f"{where}.{f.name}={v} must be finite")
+
+
+def _check_positive(where: str, obj: Any, names: tuple[str, ...], strict: bool = True) -> None:
+    """The fields ``names`` of ``obj`` are > 0 (``strict``) or >= 0."""
+    for name in names:
+        v = getattr(obj, name)
+        if not (v > 0 or (not strict and v == 0)):
+            raise ValueError(f"{where}.{name}={v} must be {'>' if strict else '>='} 0")
 
 
 def _check_keys(where: str, data: dict, cls: type) -> None:
