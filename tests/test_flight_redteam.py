@@ -8,7 +8,10 @@ import re
 
 import pytest
 
-from chute_sim.flight import FlightConfig, FlightEmulator
+from chute_recovery.mavlink import mavlink
+from chute_recovery.mavlink.sitl import AutopilotEmulator, make_flight
+from chute_recovery.plant_core import ExternalUavTracker
+from chute_sim.flight import RHO0_KGPM3, FlightConfig, FlightEmulator, air_density_kgpm3
 
 NAN = float("nan")
 
@@ -34,3 +37,65 @@ def test_a_bad_failure_or_manoeuvre_field_is_an_error_naming_it(flight, field):
     later manoeuvre, a zero time constant raised ZeroDivisionError in the middle of the flight."""
     with pytest.raises(ValueError, match=re.escape(field)):
         FlightEmulator(FlightConfig.from_dict(flight)).run(3.0)
+
+
+# -- chute_sitl's VFR_HUD.airspeed is what an autopilot sends: EAS/CAS, not true airspeed ------------------
+
+def decoded(frames: list[bytes], name: str) -> list:
+    parser = mavlink.MAVLink(None)
+    return [m for f in frames for m in (parser.parse_buffer(f) or []) if m.get_type() == name]
+
+
+def test_sitl_vfr_hud_airspeed_is_equivalent_airspeed_like_an_autopilot():
+    """MAVLink common VFR_HUD.airspeed: 'typically calibrated airspeed (CAS) or indicated airspeed (IAS)';
+    ArduPlane sends its airspeed sensor's EAS, PX4 EAS (PX4 PR 14858). The emulator flies 35 m/s EAS at
+    4000 m AMSL (TAS 42.8 m/s) and sent the TAS."""
+    emu = AutopilotEmulator(make_flight({"height_m": 3900.0, "home_amsl_m": 100.0, "speed_mps": 35.0}))
+    frames = [f for _ in range(200) for f in emu.step()]
+    hud = decoded(frames, "VFR_HUD")[-1]
+    tas = emu.last.airspeed_mps
+    assert tas > 41.0, f"emulated TAS {tas:.2f} m/s at 4000 m"
+    assert hud.airspeed == pytest.approx(35.0, abs=0.3), (
+        f"VFR_HUD.airspeed {hud.airspeed:.2f} m/s vs commanded EAS 35 m/s (TAS {tas:.2f} m/s), tolerance 0.3 m/s")
+
+
+# -- the external plant's airspeed fallback: the air-relative horizontal speed in true airspeed -------------
+
+@pytest.mark.parametrize("height_m", [300.0, 3900.0])
+def test_external_fire_from_airspeed_alone_has_the_true_air_relative_speed(height_m):
+    """Beside an autopilot whose GLOBAL_POSITION_INT is not fresh, /uav/velocity has north/east NaN and the
+    VFR_HUD speeds; the fire took VFR_HUD.airspeed (the whole air-relative speed, EAS) as the horizontal
+    speed and added the vertical speed again: 2 s into a spin at 300 m the rocket started at 27.6 m/s
+    instead of the UAV's 23.5 m/s (loads ~ V², +37 %); at 4000 m AMSL 32.4 m/s instead of 28.7 m/s."""
+    cfg = {"height_m": height_m, "home_amsl_m": 100.0, "speed_mps": 35.0,
+           "failure": {"kind": "loss_of_control", "t_s": 1.0}}
+    emu = AutopilotEmulator(make_flight(cfg))
+    frames = [f for _ in range(300) for f in emu.step()]  # 3 s: 2 s into the spin; VFR_HUD at 10 Hz
+    hud = decoded(frames, "VFR_HUD")[-1]  # sent at 3.00 s, the last step
+    s = emu.last
+    tr = ExternalUavTracker()
+    t = s.t_s
+    assert tr.on_altitude(t, t, s.altitude_amsl_m, s.altitude_relative_m, s.altitude_terrain_m,
+                          s.vertical_speed_mps) is None
+    assert tr.on_velocity(t, t, NAN, NAN, hud.climb, hud.groundspeed, hud.airspeed) is None
+    st, problem = tr.fire_state(t)
+    assert problem == "" and st.speed_source == "airspeed", (problem, st)
+    speed = math.hypot(st.horizontal_speed_mps, st.vertical_speed_mps)
+    assert speed == pytest.approx(s.airspeed_mps, rel=0.02), (
+        f"speed at fire {speed:.2f} m/s vs the emulated UAV's true airspeed {s.airspeed_mps:.2f} m/s (2 %)")
+    assert st.horizontal_speed_mps == pytest.approx(s.vx_mps, rel=0.03, abs=0.3), (
+        f"horizontal {st.horizontal_speed_mps:.2f} m/s vs {s.vx_mps:.2f} m/s (3 %)")
+
+
+def test_external_airspeed_uses_the_scenarios_hot_or_cold_day():
+    """TAS = EAS sqrt(rho0 / rho(h, ISA + dT)): a +30 K day is thinner air, so more TAS for one EAS."""
+    eas, amsl = 40.0, 2000.0
+    speeds = {}
+    for dt_k in (0.0, 30.0):
+        tr = ExternalUavTracker(temperature_offset_k=dt_k)
+        tr.on_altitude(1.0, 1.0, amsl, 1900.0, NAN, 0.0)
+        tr.on_velocity(1.0, 1.0, NAN, NAN, 0.0, NAN, eas)
+        speeds[dt_k] = tr.fire_state(1.0)[0].horizontal_speed_mps
+        want = eas * math.sqrt(RHO0_KGPM3 / air_density_kgpm3(amsl, dt_k))
+        assert speeds[dt_k] == pytest.approx(want, rel=1e-9), f"dT {dt_k} K: {speeds[dt_k]:.3f} vs {want:.3f} m/s"
+    assert speeds[30.0] > speeds[0.0]

@@ -70,6 +70,7 @@ def test_flight_section_errors_name_the_file(tmp_path):
 # -- beside an autopilot (uav_source external): ExternalUavTracker and the fire from its state -----
 
 from chute_recovery.plant_core import EXTERNAL_STALE_S, FALLBACK_MAX_AGE_S, ExternalUavTracker  # noqa: E402
+from chute_sim.flight import RHO0_KGPM3, air_density_kgpm3  # noqa: E402
 
 NAN = float("nan")
 
@@ -100,7 +101,8 @@ def test_external_state_prefers_terrain_and_falls_back_to_airspeed_and_velocity_
     st, problem = tr.fire_state(1.0)
     assert problem == ""
     assert st.ground_amsl_m == pytest.approx(412.0 - 280.0) and st.ground_source == "terrain"
-    assert st.horizontal_speed_mps == pytest.approx(33.0) and st.speed_source == "airspeed"
+    tas = 33.0 * math.sqrt(RHO0_KGPM3 / air_density_kgpm3(412.0))  # VFR_HUD airspeed is EAS of the whole speed
+    assert st.horizontal_speed_mps == pytest.approx(math.sqrt(tas**2 - 4.5**2)) and st.speed_source == "airspeed"
     assert st.vertical_speed_mps == pytest.approx(-4.5), "altitude's vertical speed NaN -> velocity up"
 
 

@@ -30,7 +30,8 @@ from typing import Any
 import chute_sim.recovery  # noqa: F401  (registers the canopy_aero / descent scenario sections)
 from chute_sim import train as tr
 from chute_sim.attitude import ATTITUDE_FIELDS, Attitude
-from chute_sim.flight import LANDED_IN_AIR, LANDED_ON_GROUND, FlightConfig, FlightEmulator, FlightSample
+from chute_sim.flight import (LANDED_IN_AIR, LANDED_ON_GROUND, RHO0_KGPM3, FlightConfig, FlightEmulator, FlightSample,
+                              air_density_kgpm3)
 from chute_sim.scenario import (
     Scenario,
     ScenarioError,
@@ -156,7 +157,7 @@ class ExternalFireState:
     ground_amsl_m: float            # amsl - terrain height, else amsl - height above home
     ground_source: str              # "terrain" or "relative_home"
     home_amsl_m: float              # amsl - relative (NaN if relative unknown)
-    horizontal_speed_mps: float     # hypot(north, east) ground velocity, else airspeed, else groundspeed
+    horizontal_speed_mps: float     # hypot(north, east) ground velocity, else airspeed (TAS, horizontal), else VFR_HUD's
     speed_source: str               # "ground_velocity", "airspeed" or "groundspeed"
     vertical_speed_mps: float       # /uav/altitude vertical speed, else /uav/velocity up
     yaw_rad: float                  # NaN if no attitude
@@ -177,9 +178,11 @@ class ExternalUavTracker:
     receive time (``stale_s``), so a stream that stops ages even if its stamps were good.
     """
 
-    def __init__(self, stale_s: float = EXTERNAL_STALE_S, fallback_max_age_s: float = FALLBACK_MAX_AGE_S) -> None:
+    def __init__(self, stale_s: float = EXTERNAL_STALE_S, fallback_max_age_s: float = FALLBACK_MAX_AGE_S,
+                 temperature_offset_k: float = 0.0) -> None:
         self.stale_s = stale_s
         self.fallback_max_age_s = fallback_max_age_s
+        self.temperature_offset_k = temperature_offset_k  # ISA + dT of the scenario: TAS of VFR_HUD's EAS
         self.rejected: Counter[str] = Counter()
         self.accepted: Counter[str] = Counter()
         self.last_rejection = ""
@@ -289,6 +292,14 @@ class ExternalUavTracker:
                 return v[f"{name}_mps"], name
         return None
 
+    def horizontal_true_airspeed(self, airspeed_mps: float, vertical_speed_mps: float, altitude_amsl_m: float) -> float:
+        """Horizontal air-relative speed of VFR_HUD.airspeed: it is CAS/IAS (common.xml; ArduPlane and PX4
+        send EAS) of the whole air-relative velocity, so TAS = EAS sqrt(rho0 / rho(h, ISA + dT)) (REFERENCE §4,
+        still air as the recovery physics) and horizontal = sqrt(TAS² − v_up²) (0 if the sink exceeds it)."""
+        rho = air_density_kgpm3(altitude_amsl_m, self.temperature_offset_k)
+        tas = airspeed_mps * math.sqrt(RHO0_KGPM3 / rho)
+        return math.sqrt(max(tas * tas - vertical_speed_mps * vertical_speed_mps, 0.0))
+
     def age_s(self, kind: str, now_s: float) -> float:
         """Receive age of the last accepted ``kind`` message (inf if none)."""
         return now_s - self._received[kind] if kind in self._received else math.inf
@@ -325,6 +336,8 @@ class ExternalUavTracker:
         else:
             ground, ground_source = amsl - alt["altitude_relative_m"], "relative_home"
         speed, speed_source = self.horizontal_speed(vel)
+        if speed_source == "airspeed":
+            speed = self.horizontal_true_airspeed(speed, vz, amsl)
         att, st = self.attitude or {}, self.status or {}
         state = ExternalFireState(
             x_m=self.x_m, altitude_amsl_m=amsl, ground_amsl_m=ground, ground_source=ground_source,
@@ -340,7 +353,7 @@ class ExternalUavTracker:
         att, alt, vel, st = self.attitude or {}, self.altitude or {}, self.velocity or {}, self.status or {}
         state, problem = self.fire_state(now_s)
         hspeed = self.horizontal_speed(vel) if vel else None
-        vx = hspeed[0] if hspeed else nan
+        vx = state.horizontal_speed_mps if state else hspeed[0] if hspeed else nan
         vz = state.vertical_speed_mps if state else alt.get("vertical_speed_mps", nan)
         amsl = alt.get("altitude_amsl_m", nan)
         hagl = amsl - state.ground_amsl_m if state else nan
@@ -375,7 +388,8 @@ class PlantCore:
             raise ValueError(f"uav_source={uav_source!r}: expected one of {UAV_SOURCES}")
         self.scenario = scenario
         self.uav_source = uav_source
-        self.external = ExternalUavTracker() if uav_source == "external" else None
+        self.external = ExternalUavTracker(temperature_offset_k=scenario.physics.environment["temperature_offset_k"]) \
+            if uav_source == "external" else None
         self.dump_dir = Path(dump_dir) if dump_dir else None
         self.flight = FlightEmulator(scenario.flight)
         self._sample = self.flight.sample()

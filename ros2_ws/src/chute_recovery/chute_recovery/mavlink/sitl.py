@@ -2,8 +2,8 @@
 
 Flies a UAV model and streams MAVLink 2 as a fixed-wing autopilot (HEARTBEAT type FIXED_WING,
 autopilot ARDUPILOTMEGA, sysid 1 compid 1, ArduPlane custom modes): ATTITUDE 50 Hz,
-GLOBAL_POSITION_INT 25 Hz, ALTITUDE 25 Hz, VFR_HUD 10 Hz, EXTENDED_SYS_STATE 1 Hz, HEARTBEAT 1 Hz
-(ATTITUDE_QUATERNION and HIGHRES_IMU off until asked). It honours
+GLOBAL_POSITION_INT 25 Hz, ALTITUDE 25 Hz, VFR_HUD 10 Hz (airspeed EAS, as ArduPlane/PX4),
+EXTENDED_SYS_STATE 1 Hz, HEARTBEAT 1 Hz (ATTITUDE_QUATERNION and HIGHRES_IMU off until asked). It honours
 
 - MAV_CMD_SET_MESSAGE_INTERVAL (511): param2 > 0 interval us, 0 default, -1 off -> ACCEPTED;
   a message it cannot produce -> UNSUPPORTED;
@@ -31,7 +31,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from chute_sim.flight import Failure as FlightFailure
-from chute_sim.flight import FlightConfig, FlightEmulator, FlightSample, load_flight_config
+from chute_sim.flight import (RHO0_KGPM3, FlightConfig, FlightEmulator, FlightSample, air_density_kgpm3,
+                              load_flight_config)
 
 from chute_recovery.mavlink import mavlink, mavutil
 from chute_recovery.mavlink.convert import EARTH_RADIUS_M, G0_MPS2
@@ -161,8 +162,12 @@ class AutopilotEmulator:
             return e.altitude_encode(boot_ms * 1000, s.altitude_monotonic_m, s.altitude_amsl_m, s.altitude_local_m,
                                      s.altitude_relative_m, s.altitude_terrain_m, s.bottom_clearance_m)
         if name == "VFR_HUD":
-            throttle = int(min(100, max(0, 100 * s.thrust_n / self.flight.cfg.thrust_max_n)))
-            return e.vfr_hud_encode(s.airspeed_mps, s.vx_mps, int(heading_deg) % 360, throttle, s.altitude_amsl_m,
+            cfg = self.flight.cfg
+            throttle = int(min(100, max(0, 100 * s.thrust_n / cfg.thrust_max_n)))
+            # airspeed: "typically CAS or IAS" (common.xml); ArduPlane and PX4 send EAS = TAS sqrt(rho / rho0)
+            rho = air_density_kgpm3(s.altitude_amsl_m, cfg.temperature_offset_k)
+            eas = s.airspeed_mps * math.sqrt(rho / RHO0_KGPM3)
+            return e.vfr_hud_encode(eas, s.vx_mps, int(heading_deg) % 360, throttle, s.altitude_amsl_m,
                                     s.vertical_speed_mps)
         if name == "HEARTBEAT":
             base = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (mavlink.MAV_MODE_FLAG_SAFETY_ARMED if s.armed else 0)
