@@ -9,7 +9,7 @@ import re
 import pytest
 
 from chute_recovery.mavlink import mavlink
-from chute_recovery.mavlink.sitl import AutopilotEmulator, make_flight
+from chute_recovery.mavlink.sitl import AutopilotEmulator, Failure, make_flight
 from chute_recovery.plant_core import ExternalUavTracker
 from chute_sim.flight import RHO0_KGPM3, FlightConfig, FlightEmulator, air_density_kgpm3
 
@@ -99,3 +99,28 @@ def test_external_airspeed_uses_the_scenarios_hot_or_cold_day():
         want = eas * math.sqrt(RHO0_KGPM3 / air_density_kgpm3(amsl, dt_k))
         assert speeds[dt_k] == pytest.approx(want, rel=1e-9), f"dT {dt_k} K: {speeds[dt_k]:.3f} vs {want:.3f} m/s"
     assert speeds[30.0] > speeds[0.0]
+
+
+# -- chute_sitl's telemetry loss: nothing sent, COMMAND_ACK included ----------------------------------------
+
+def gcs_command(command: int, param1: float):
+    """A COMMAND_LONG from a GCS (sysid 255) to the autopilot, as decoded off the wire."""
+    gcs = mavlink.MAVLink(None, srcSystem=255, srcComponent=190)
+    frame = gcs.command_long_encode(1, 1, command, 0, param1, 0, 0, 0, 0, 0, 0).pack(gcs)
+    return mavlink.MAVLink(None).parse_buffer(bytes(frame))[0]
+
+
+def test_sitl_telemetry_loss_sends_no_command_ack_but_still_acts():
+    """``--failure telemetry_loss@T:D`` is 'nothing sent for D s' (the downlink is lost), yet a flight
+    termination received in it was answered by a COMMAND_ACK, so the bridge's no-ACK retries and the
+    'link came back' resend were never exercised against the emulator. The command still acts."""
+    emu = AutopilotEmulator(make_flight({}), [Failure.parse("telemetry_loss@0.5:1.0")])
+    for _ in range(60):
+        assert emu.step() == [] or emu.t_s < 0.5
+    reply = emu.handle(gcs_command(mavlink.MAV_CMD_DO_FLIGHTTERMINATION, 1.0))
+    assert reply == [], f"{len(reply)} frame(s) sent during the telemetry loss (0.5-1.5 s) at {emu.t_s:.2f} s"
+    assert emu.terminated and emu.flight.cfg.failure.kind == "engine_out", "the uplink works: the command acts"
+    for _ in range(100):
+        emu.step()
+    acks = decoded(emu.handle(gcs_command(mavlink.MAV_CMD_DO_FLIGHTTERMINATION, 1.0)), "COMMAND_ACK")
+    assert [a.result for a in acks] == [mavlink.MAV_RESULT_ACCEPTED], f"after the loss ({emu.t_s:.2f} s): {acks}"

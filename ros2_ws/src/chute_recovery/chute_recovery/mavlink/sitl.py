@@ -12,7 +12,8 @@ EXTENDED_SYS_STATE 1 Hz, HEARTBEAT 1 Hz (ATTITUDE_QUATERNION and HIGHRES_IMU off
   ACCEPTED (as PX4 / ArduPlane with AFS or CHUTE_ENABLED would).
 
 Failures on a schedule (``--failure KIND@T[:DURATION]``): ``engine_out``, ``spin`` (loss of
-control), ``free_fall`` (structural), ``telemetry_loss`` (nothing sent for DURATION s).
+control), ``free_fall`` (structural), ``telemetry_loss`` (nothing sent for DURATION s, COMMAND_ACK
+included; commands received still act).
 
 The flight is ``chute_sim.flight.FlightEmulator`` (the plant's UAV model: point mass with a TECS-like
 autopilot, manoeuvres from a scenario's ``flight:`` section, one injected failure). Telemetry loss
@@ -184,7 +185,7 @@ class AutopilotEmulator:
         raise KeyError(name)
 
     def handle(self, msg: Any) -> list[bytes]:
-        """React to one received message; returns reply frames (COMMAND_ACK)."""
+        """React to one received message; returns reply frames (COMMAND_ACK; none during a telemetry loss)."""
         if msg.get_type() != "COMMAND_LONG" or msg.target_system not in (0, self.system_id) or \
                 msg.target_component not in (0, self.component_id):
             return []
@@ -200,6 +201,8 @@ class AutopilotEmulator:
             result = mavlink.MAV_RESULT_ACCEPTED if round(msg.param1) in (0, 1, 2) else mavlink.MAV_RESULT_DENIED
             if round(msg.param1) == mavlink.PARACHUTE_RELEASE:
                 self._terminate()
+        if self._silenced():  # the downlink is lost: the command acts, its COMMAND_ACK is not sent either
+            return []
         ack = self.encoder.command_ack_encode(msg.command, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent())
         return [self._pack(ack)]
 
