@@ -124,3 +124,45 @@ def test_sitl_telemetry_loss_sends_no_command_ack_but_still_acts():
         emu.step()
     acks = decoded(emu.handle(gcs_command(mavlink.MAV_CMD_DO_FLIGHTTERMINATION, 1.0)), "COMMAND_ACK")
     assert [a.result for a in acks] == [mavlink.MAV_RESULT_ACCEPTED], f"after the loss ({emu.t_s:.2f} s): {acks}"
+
+
+# -- one air mass: the emulated UAV flies in still air, the recovery physics may have a wind ---------------
+
+def test_emulated_fire_keeps_the_uavs_airspeed_in_a_scenario_with_wind():
+    """uav_open_300m_p20_wind (a 7 m/s wind along the flight direction at 300 m AGL, descent.wind_table): the
+    flight emulator flies still air, so its 45.88 m/s is the speed through the air, but the fire handed it to
+    the physics as ground speed and the UAV started at 38.88 m/s through the air (loads ~ V²: −28 %)."""
+    from chute_recovery.plant_core import PlantCore, load_closed_loop_scenario
+    from chute_sim.scenario import builtin_scenario_path
+
+    core = PlantCore(load_closed_loop_scenario(builtin_scenario_path("uav_open_300m_p20_wind")), warm_up=False)
+    core.step(2.0)
+    s = core.inputs()
+    core.fire()
+    core.step(0.002)  # the wind at the UAV is set by the canopy plug-in on the first step
+    u = core.sim.uav_state()
+    assert u.airspeed_mps == pytest.approx(s.airspeed_mps, abs=0.05), (
+        f"UAV airspeed at fire: physics {u.airspeed_mps:.2f} m/s vs the emulated UAV's {s.airspeed_mps:.2f} m/s "
+        f"(0.05 m/s)")
+
+
+def test_external_fire_from_airspeed_adds_the_scenarios_wind_ground_velocity_does_not():
+    """The airspeed fallback is a speed through the air; the physics' vehicle speed is over the ground
+    (+x = flight direction, the wind of descent.wind_*): in the wind scenario the fire must add the wind
+    at the UAV's height to it, and leave a ground velocity as it is."""
+    from chute_recovery.plant_core import PlantCore, load_closed_loop_scenario
+    from chute_sim.scenario import builtin_scenario_path
+
+    sc = load_closed_loop_scenario(builtin_scenario_path("uav_open_300m_p20_wind"))
+    for north, want_air in ((NAN, 35.0), (35.0, 28.0)):  # airspeed fallback / ground velocity (tailwind 7 m/s)
+        core = PlantCore(sc, warm_up=False, uav_source="external")
+        tr = core.external
+        tr.on_altitude(1.0, 1.0, 400.0, 300.0, 300.0, 0.0)
+        eas = 35.0 * math.sqrt(air_density_kgpm3(400.0, tr.temperature_offset_k) / RHO0_KGPM3)  # TAS 35 m/s
+        tr.on_velocity(1.0, 1.0, north, 0.0 if north == north else NAN, 0.0, NAN, eas)
+        core.t_s = 1.0
+        core.fire(1.0)
+        core.step(0.002)
+        u = core.sim.uav_state()
+        assert u.airspeed_mps == pytest.approx(want_air, abs=0.05), (
+            f"{core.fire_state.speed_source}: physics airspeed {u.airspeed_mps:.2f} m/s vs {want_air} m/s")

@@ -29,6 +29,7 @@ from typing import Any
 
 import chute_sim.recovery  # noqa: F401  (registers the canopy_aero / descent scenario sections)
 from chute_sim import train as tr
+from chute_sim.canopy_aero import wind_from
 from chute_sim.attitude import ATTITUDE_FIELDS, Attitude
 from chute_sim.flight import (LANDED_IN_AIR, LANDED_ON_GROUND, RHO0_KGPM3, FlightConfig, FlightEmulator, FlightSample,
                               air_density_kgpm3)
@@ -56,6 +57,15 @@ def steppable_simulation(scenario: Scenario) -> Simulation:
     if "canopy_aero" in scenario.extra:
         return chute_sim.recovery.Recovery(scenario).sim
     return Simulation(scenario, record_history=False)
+
+
+def wind_at_mps(scenario: Scenario, height_agl_m: float) -> float:
+    """Horizontal wind (m/s, +x = flight direction) the recovery physics puts at ``height_agl_m``: the
+    ``descent`` section's ``wind_table``/``wind_mps`` (seed 002 eq. 37), applied by the ``canopy_aero``
+    plug-in only (none without it, as :meth:`Simulation.uav_state` says)."""
+    if "canopy_aero" not in scenario.extra:
+        return 0.0
+    return wind_from(scenario.extra.get("descent")).at(height_agl_m)
 
 
 def rated_strengths(scenario: Scenario) -> dict[str, float]:
@@ -445,6 +455,10 @@ class PlantCore:
     def fire(self, now_s: float | None = None) -> Scenario | None:
         """Fire the rocket from the UAV's current state (one-shot); returns the scenario at fire.
 
+        The emulated UAV flies still air, so its velocity is through the air: the scenario's wind at its
+        height (:func:`wind_at_mps`) is added to give the physics' ground speed and keep the airspeed (the
+        loads); beside an autopilot so is an airspeed-only speed, a ground velocity is taken as it is.
+
         External mode: from :meth:`ExternalUavTracker.fire_state` at ``now_s`` (the tracker's
         receive clock; default ``t_s``). A stale state younger than ``FALLBACK_MAX_AGE_S`` is used
         with ``fire_error`` set; with none the physics does not start: returns None,
@@ -457,6 +471,7 @@ class PlantCore:
         if self.external is None:
             s = self._sample
             x_m, amsl, vx, vz, yaw = s.x_m, s.altitude_amsl_m, s.vx_mps, s.vertical_speed_mps, s.yaw_rad
+            vx += wind_at_mps(self.scenario.physics, s.height_agl_m)  # the emulator flies still air: vx is airspeed
             self._at_fire.update(t_s=s.t_s, time_boot_ms=s.time_boot_ms, armed=s.armed)
         else:
             st, self.fire_error = self.external.fire_state(self.t_s if now_s is None else now_s)
@@ -465,6 +480,8 @@ class PlantCore:
                 return None
             self.fire_state = st
             x_m, amsl, vx, vz = st.x_m, st.altitude_amsl_m, st.horizontal_speed_mps, st.vertical_speed_mps
+            if st.speed_source == "airspeed":  # through the air; the physics' vehicle speed is over the ground
+                vx += wind_at_mps(self.scenario.physics, amsl - st.ground_amsl_m)
             yaw = st.yaw_rad if math.isfinite(st.yaw_rad) else 0.0
             self._ground_amsl_m = st.ground_amsl_m
             self._at_fire.update(t_s=self.t_s, time_boot_ms=st.time_boot_ms, armed=st.armed,
