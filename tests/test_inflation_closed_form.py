@@ -24,9 +24,10 @@ def const_rho(_z: float) -> float:
     return RHO0
 
 
-def test_vcr_260kg_under_extended_skirt_is_about_5_1():
+def test_vcr_260kg_under_extended_skirt_matches_the_formula_by_hand():
+    """Seed 002 §2.2 V_cr by hand: sqrt(2·9.80665·260 / (1.225·0.83·190)) = 5.1378 m/s (seed 002 prints no value)."""
     v = steady_descent_speed_mps(260.0, RHO0, SKIRT.cds_full_m2)
-    assert abs(v - 5.1) / 5.1 < 0.01, f"V_cr published ~5.1 m/s (REFERENCE §3), ours {v:.4f} m/s, tol 1 %"
+    assert abs(v / 5.1378 - 1) < 5e-4, f"V_cr by hand 5.1378 m/s (seed 002 §2.2 formula), ours {v:.4f} m/s, tol 0.05 %"
 
 
 @pytest.mark.parametrize("rigid", [True, False])

@@ -13,10 +13,13 @@ import math
 import time
 from typing import Any
 
+import numpy as np
+
 from chute_sim.added_mass import mass_ratio_rm
 from chute_sim.descent import steady_descent_speed_mps
 from chute_sim.inflation import CANOPY_TYPES, Inflation
 from chute_sim.line_spring import spring_constant_n_m
+from chute_sim.recovery import OPENING_OUTPUT_DT_S
 from chute_sim.reduced_model import ReducedModel, ReducedParams, line_stretch_state
 from chute_sim.validation import Row, _pct
 from chute_sim.wake import WakeRecontact
@@ -28,6 +31,11 @@ FIG6_MASS_KG = 150.0  # seed 002 Fig. 6 payload m_c
 # A drag dip counts when C_D^inf (seed 002 eq. 44) falls 5 % below the settled value (our threshold).
 WAKE_DIP = 0.95
 # The shipped fire → touchdown scenarios: envelope floor/300 m/ceiling (REFERENCE §1) × −40/+20/+45 °C, and wind.
+# Seed 002 §2.2 V_cr = sqrt(2 g (m_c + m_p) / (ρ (C_D S)_o C*)) evaluated by hand for 260 kg (250 kg UAV + 10 kg
+# chute), (C_D S)_o = 0.83 × 190 = 157.7 m², ρ = 1.225 kg/m³, g = 9.80665 m/s², C* = 1:
+# sqrt(5099.458 / 193.1825) = 5.1378 m/s. Seed 002 prints no V_cr for this system.
+VCR_260KG_HAND_MPS = 5.1378
+VCR_HAND_TOLERANCE = 5e-4  # covers the 4-decimal rounding of the hand value (1e-5), not a formula change
 ENVELOPE = [f"uav_open_{h}m_{t}" for h in (150, 300, 5000) for t in ("m40", "p20", "p45")] + ["uav_open_300m_p20_wind"]
 
 
@@ -109,16 +117,55 @@ def recovery(name: str, model: str | None = None) -> tuple[dict[str, Any], float
     if model is not None:
         sc.extra = {**sc.extra, "descent": {**sc.extra.get("descent", {}), "model": model}}
     c0 = time.process_time()
-    s, _ = run_recovery(sc)
+    s, h = run_recovery(sc)
+    _HISTORIES[(name, model)] = h
     return s, time.process_time() - c0
+
+
+# V_0 is latched at the first canopy-load sync after line stretch (≤ numerics.history_dt_s = 2 ms later, the UAV
+# already decelerating in the snatch: 0.1 % lower in the shipped runs); 0.2 % of t_f allows that, not a wrong V_0.
+V0_LATCH_TOLERANCE = 0.002
+_HISTORIES: dict[tuple[str, str | None], Any] = {}  # history of each cached :func:`recovery` run
+
+
+def filling_time_row(summary: dict[str, Any], history: Any) -> Row:
+    """Row ``filling_time``: the time the chain's recorded S* reaches 1 after line stretch vs seed 002 eq. 31,
+    ``t_f = C sqrt(S)/V_0`` with C = 8, S = 190 m² and V_0 the UAV's airspeed at line stretch read from the
+    history (still air), not the V_0 the inflation latched (that made the row ``t_f − t_f``: 0.00 ms always)."""
+    t = history.array("t_s")
+    t_ls = next(e["t_s"] for e in summary["events"] if e["name"] == "inflation_start")
+    v0 = math.hypot(float(np.interp(t_ls, t, history.array("uav_vx_mps"))),
+                    float(np.interp(t_ls, t, history.array("uav_vz_mps"))))
+    tf = 8.0 * math.sqrt(190.0) / v0
+    full = np.flatnonzero(history.array("s_star") >= 1.0)
+    meas = float(t[full[0]]) - t_ls if full.size else math.nan
+    tol = OPENING_OUTPUT_DT_S + V0_LATCH_TOLERANCE * tf
+    ok = bool(full.size) and abs(meas - tf) <= tol
+    return Row("filling_time", "filling time in the chain, t_f = C sqrt(S)/V_0 (C = 8, V_0 = UAV airspeed at line "
+               "stretch from the history; ours = first history row with S* = 1)", f"{tf:.4f} s (V_0 {v0:.3f} m/s)",
+               f"{meas:.4f} s", f"{(meas - tf) * 1e3:+.2f} ms",
+               f"one output step + {100 * V0_LATCH_TOLERANCE:g} % ({tol * 1e3:.1f} ms)", ok,
+               "V_0 is latched at the first canopy-load sync after line stretch, already into the snatch")
+
+
+def vcr_closed_row(vcr_mps: float) -> Row:
+    """Row ``vcr_closed``: our V_cr of 260 kg under the extended skirt vs the seed 002 §2.2 formula by hand.
+
+    Seed 002 prints no V_cr for this system (the old row's "≈ 5.1 m/s" was our own rounding, and its 1 %
+    band around it passed anything from 5.05 to 5.15 m/s); the reference is the formula evaluated by hand,
+    :data:`VCR_260KG_HAND_MPS`, and the tolerance only covers its 4-decimal rounding.
+    """
+    err = abs(vcr_mps / VCR_260KG_HAND_MPS - 1)
+    return Row("vcr_closed", "V_cr, 260 kg under 0.83·190 m², sea level (seed 002 §2.2 formula)",
+               f"{VCR_260KG_HAND_MPS:.4f} m/s (formula by hand; seed 002 gives no value)", f"{vcr_mps:.4f} m/s",
+               _pct(vcr_mps, VCR_260KG_HAND_MPS), f"{100 * VCR_HAND_TOLERANCE:g} %", err < VCR_HAND_TOLERANCE)
 
 
 def validation_rows() -> list[Row]:
     """Every issue-5 row (≈ 30–60 s CPU: ten fire-to-touchdown runs plus closed-form checks)."""
     rows: list[Row] = []
     vcr = steady_descent_speed_mps(260.0, RHO0, SKIRT.cds_full_m2)
-    rows.append(Row("vcr_closed", "V_cr, 260 kg under 0.83·190 m², sea level (seed 002)", "≈ 5.1 m/s",
-                    f"{vcr:.3f} m/s", _pct(vcr, 5.1), "1 %", abs(vcr / 5.1 - 1) < 0.01))
+    rows.append(vcr_closed_row(vcr))
     for rigid in (False, True):
         v = settled_descent_rate_mps(rigid)
         rows.append(Row(f"vcr_reduced_{'rigid' if rigid else 'elastic'}",
@@ -129,11 +176,7 @@ def validation_rows() -> list[Row]:
     rows.append(Row("vcr_chain", "steady descent rate, UAV 300 m +20 °C, chain → two-body (last 5 s)",
                     f"V_cr = {vc:.3f} m/s (ground ρ, C* with the UAV's C_D A)", f"{v:.3f} m/s", _pct(v, vc), "1 %",
                     abs(v / vc - 1) < 0.01))
-    tf = 8.0 * math.sqrt(190.0) / s["v0_line_stretch_mps"]
-    meas = s["t_full_open_s"] - next(e["t_s"] for e in s["events"] if e["name"] == "inflation_start")
-    rows.append(Row("filling_time", "filling time in the chain, t_f = C sqrt(S)/V_0 (C = 8, V_0 = UAV airspeed)",
-                    f"{tf:.4f} s", f"{meas:.4f} s", f"{abs(meas - tf) * 1e3:.2f} ms", "one output step (5 ms)",
-                    abs(meas - tf) <= 0.005))
+    rows.append(filling_time_row(s, _HISTORIES[("uav_open_300m_p20", None)]))
     err = stiff_line_force_error()
     rows.append(Row("stiff_k0", "rigid line, K = 0: opening force = q·C_D S(t)", "exact", f"worst {err:.1e}", "—",
                     "1e-9", err < 1e-9))

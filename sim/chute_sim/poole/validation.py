@@ -17,6 +17,9 @@ BL2_WAVES = [("band lower edge", 0.625, 0.659), ("band top edge", 0.709, 0.732),
 AV4_GENERATED = [("band lower edge", 0.961), ("band top edge", 1.048), ("disk lower edge", 1.072)]
 
 
+#: REFERENCE §2: the flight-test tension at the vehicle in B/L-2 reached the 4–8 kN range (seed 001 Fig. 11b).
+BL2_PEAK_RANGE_N = (4000.0, 8000.0)
+
 #: Seed 001 Fig. 9c: the fourth (vent-edge) tension wave is generated at 0.991 s on B/L-2.
 BL2_VENT_WAVE_S = 0.991
 
@@ -67,6 +70,17 @@ def _time_row(key: str, item: str, pub: float, ours: float | None, tol: float) -
                "—" if ours is None else f"{(ours - pub) * 1e3:+.1f} ms", f"±{tol * 1e3:.0f} ms", ok)
 
 
+def bl2_peak_row(solver: str, summary: dict) -> Row:
+    """Row ``bl2_<solver>_peak``: the peak tension at the vehicle inside the published flight-test range
+    :data:`BL2_PEAK_RANGE_N` (the band is the published range itself; it was 3–8 kN, wider than published)."""
+    pk = summary["peak_tension_n"]["vehicle_attachment"]
+    lo, hi = BL2_PEAK_RANGE_N
+    return Row(f"bl2_{solver}_peak", f"B/L-2 [{solver}]: peak tension at the vehicle",
+               f"{lo / 1e3:g}–{hi / 1e3:g} kN (flight test, Fig. 11b)",
+               f"{pk:.0f} N at {summary['t_peak_tension_s']['vehicle_attachment']:.3f} s", "—",
+               f"{lo / 1e3:g}–{hi / 1e3:g} kN", lo <= pk <= hi)
+
+
 def validation_rows() -> list[Row]:
     """All seed-001 rows (four deployments, a few seconds)."""
     rows: list[Row] = []
@@ -96,10 +110,7 @@ def validation_rows() -> list[Row]:
                                   + (" (the ejection speed was chosen to put line stretch just before it: not "
                                      "independent)" if name == "band lower edge" else ""),
                                   gen, waves[name]["generated_s"], 0.020))
-        pk = b["peak_tension_n"]["vehicle_attachment"]
-        rows.append(Row(f"bl2_{solver}_peak", f"B/L-2 [{solver}]: peak tension at the vehicle",
-                        "4–8 kN (flight test, Fig. 11b)", f"{pk:.0f} N at {b['t_peak_tension_s']['vehicle_attachment']:.3f} s",
-                        "—", "3–8 kN", 3000.0 <= pk <= 8000.0))
+        rows.append(bl2_peak_row(solver, b))
         for label, r in (("B/L-2", b), ("AV-4", a)):
             u = r["max_unfurling_rate_canopy_phase_mps"]
             rows.append(Row(f"{label}_{solver}_u", f"{label} [{solver}]: largest unfurling rate after line stretch",

@@ -1,0 +1,57 @@
+"""Red-team checks of the seed 002 validation rows and loads (issue 5): rows that could not fail, or whose
+"published" value is not in the source."""
+
+from __future__ import annotations
+
+import math
+
+from chute_sim.descent import steady_descent_speed_mps
+from chute_sim.inflation import CANOPY_TYPES
+from chute_sim.inflation_validation import VCR_260KG_HAND_MPS, vcr_closed_row
+
+RHO0 = 1.225  # sea level, 1976 U.S. Standard Atmosphere
+SKIRT = CANOPY_TYPES["extended_skirt_190"]
+
+
+def test_vcr_row_is_checked_against_the_formula_by_hand_not_a_rounded_5_1():
+    """Seed 002 prints no V_cr for 260 kg under 0.83·190 m²; the row's reference is its §2.2 formula by hand.
+
+    The old row compared with "≈ 5.1 m/s" ± 1 % (5.049–5.151 m/s), so a V_cr 0.5 % low (5.112 m/s, e.g. 2.6 kg
+    of mass lost) passed.
+    """
+    by_hand = math.sqrt(2.0 * 9.80665 * 260.0 / (1.225 * 0.83 * 190.0))
+    assert abs(VCR_260KG_HAND_MPS / by_hand - 1) < 1e-5, f"hand value {VCR_260KG_HAND_MPS} vs {by_hand:.6f} m/s"
+    ours = steady_descent_speed_mps(260.0, RHO0, SKIRT.cds_full_m2)
+    row = vcr_closed_row(ours)
+    assert row.passed, f"published {row.published}, ours {row.ours}, tol {row.tolerance}"
+    assert "5.1 m/s" not in row.published and "no value" in row.published
+    low = vcr_closed_row(0.995 * ours)
+    assert not low.passed, (
+        f"a V_cr 0.5 % low ({0.995 * ours:.4f} m/s) must fail the row (tol {low.tolerance})")
+
+
+def _run(name: str, **canopy_aero):
+    import chute_sim.canopy_aero  # noqa: F401  (sections)
+    from chute_sim.recovery import run_recovery
+    from chute_sim.scenario import builtin_scenario_path, load_scenario
+
+    sc = load_scenario(builtin_scenario_path(name))
+    if canopy_aero:
+        sc.extra = {**sc.extra, "canopy_aero": {**sc.extra.get("canopy_aero", {}), **canopy_aero}}
+    return run_recovery(sc)
+
+
+def test_filling_time_row_can_fail_when_v0_is_not_the_uav_airspeed():
+    """The row said 'V_0 = UAV airspeed' but built t_f from the V_0 the inflation itself latched, and 'ours' from
+    the same object (t_full_open − start): 0.00 ms whatever V_0 was. With V_0 taken from the canopy instead of
+    the UAV the row must fail; with the shipped setting it passes."""
+    from chute_sim.inflation_validation import filling_time_row
+
+    s, h = _run("uav_open_150m_p20")
+    row = filling_time_row(s, h)
+    assert row.passed, f"published {row.published}, ours {row.ours}, error {row.error}, tol {row.tolerance}"
+    s2, h2 = _run("uav_open_150m_p20", v0_reference="canopy")
+    assert abs(s2["v0_line_stretch_mps"] / s["v0_line_stretch_mps"] - 1) > 0.01, "canopy V_0 must differ"
+    bad = filling_time_row(s2, h2)
+    assert not bad.passed, (f"V_0 = canopy airspeed {s2['v0_line_stretch_mps']:.2f} m/s, not the UAV's: "
+                            f"published {bad.published}, ours {bad.ours}, error {bad.error} must fail")
