@@ -166,3 +166,43 @@ def test_external_fire_from_airspeed_adds_the_scenarios_wind_ground_velocity_doe
         u = core.sim.uav_state()
         assert u.airspeed_mps == pytest.approx(want_air, abs=0.05), (
             f"{core.fire_state.speed_source}: physics airspeed {u.airspeed_mps:.2f} m/s vs {want_air} m/s")
+
+
+# -- one atmosphere: the flight section flies the scenario's hot or cold day -----------------------------
+
+def test_the_flight_flies_the_scenarios_atmosphere_so_the_dynamic_pressure_at_fire_is_the_autopilots():
+    """uav_open_300m_m40 (environment.temperature_offset_k = −55 K) without a flight temperature: the UAV
+    flew an ISA day (45 m/s EAS = 45.9 m/s TAS) and the physics took that TAS into −55 K air, 24 % more
+    dynamic pressure than the 45 m/s EAS the autopilot held (ISA+30 K: 9 % less)."""
+    from chute_recovery.plant_core import PlantCore, load_closed_loop_scenario
+    from chute_sim.scenario import builtin_scenario_path
+
+    for name in ("uav_open_300m_m40", "uav_open_300m_p45"):
+        sc = load_closed_loop_scenario(builtin_scenario_path(name))
+        dt_k = sc.physics.environment["temperature_offset_k"]
+        assert sc.flight.temperature_offset_k == dt_k, f"{name}: flight {sc.flight.temperature_offset_k} K vs {dt_k} K"
+        core = PlantCore(sc, warm_up=False)
+        core.step(2.0)
+        core.fire()
+        core.step(0.002)
+        u = core.sim.uav_state()
+        q, q_autopilot = 0.5 * air_density_kgpm3(u.altitude_m, dt_k) * u.airspeed_mps**2, 0.5 * RHO0_KGPM3 * 45.0**2
+        assert q == pytest.approx(q_autopilot, rel=0.01), (
+            f"{name}: dynamic pressure at fire {q:.0f} Pa vs 1/2 rho0 EAS^2 = {q_autopilot:.0f} Pa (1 %)")
+
+
+def test_a_flight_temperature_other_than_the_environments_is_an_error_naming_both(tmp_path):
+    import yaml
+
+    from chute_recovery.plant_core import load_closed_loop_scenario
+    from chute_sim.scenario import ScenarioError, builtin_scenario_path
+
+    raw = yaml.safe_load(builtin_scenario_path("uav_open_300m_p45").read_text())
+    raw["flight"] = {"temperature_offset_k": 0.0}
+    path = tmp_path / "two_days.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    with pytest.raises(ScenarioError, match=r"flight.temperature_offset_k=0.0 .*environment.temperature_offset_k=30.0"):
+        load_closed_loop_scenario(path)
+    raw["flight"] = {"temperature_offset_k": 30}
+    path.write_text(yaml.safe_dump(raw))
+    assert load_closed_loop_scenario(path).flight.temperature_offset_k == 30.0
