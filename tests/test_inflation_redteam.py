@@ -55,3 +55,32 @@ def test_filling_time_row_can_fail_when_v0_is_not_the_uav_airspeed():
     bad = filling_time_row(s2, h2)
     assert not bad.passed, (f"V_0 = canopy airspeed {s2['v0_line_stretch_mps']:.2f} m/s, not the UAV's: "
                             f"published {bad.published}, ours {bad.ours}, error {bad.error} must fail")
+
+
+def test_disreef_filling_time_takes_v0_from_the_same_body_as_line_stretch():
+    """canopy_aero.v0_reference says whose airspeed is V_0 of t_f = C sqrt(S)/V_0 (seed 002 eq. 31: 'velocity of
+    the system at the beginning of filling'); line stretch used the UAV's, but a disreef stage latched the
+    canopy's instantaneous airspeed. Disreef 1.0 s after line stretch in the 300 m run: canopy 4.04 m/s (thrown
+    about by the snatch), UAV 36.5 m/s, so the disreefed stage filled in 10.25 s instead of 1.13 s (full open at
+    11.9 s, 200 m AGL)."""
+    import numpy as np
+
+    from chute_sim.inflation import FILLING_STYLES
+
+    import chute_sim.canopy_aero  # noqa: F401  (sections)
+    from chute_sim.recovery import Recovery
+    from chute_sim.scenario import builtin_scenario_path, load_scenario
+
+    sc = load_scenario(builtin_scenario_path("uav_open_300m_p20"))
+    sc.extra = {**sc.extra, "canopy_aero": {**sc.extra["canopy_aero"], "reefing": [[0.2, 1.0]]},
+                "descent": {**sc.extra.get("descent", {}), "t_max_s": 20.0}}
+    rec = Recovery(sc)
+    s, h = rec.run()
+    inf = rec.aero.inflation
+    t_dis = inf._stage_start_s[1]
+    t = h.array("t_s")
+    v_uav = math.hypot(float(np.interp(t_dis, t, h.array("uav_vx_mps"))), float(np.interp(t_dis, t, h.array("uav_vz_mps"))))
+    tf_ref = FILLING_STYLES["disreefed"].filling_time_s(190.0, v_uav)
+    tf = inf._stage_tf_s[1]
+    assert abs(tf / tf_ref - 1) < 0.01, (f"disreef t_f = 3 sqrt(190)/V_0 with V_0 = UAV airspeed {v_uav:.2f} m/s: "
+                                         f"{tf_ref:.3f} s (seed 002 eq. 31), ours {tf:.3f} s, tol 1 %")

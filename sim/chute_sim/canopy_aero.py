@@ -219,11 +219,15 @@ class CanopyAero:
                                     self.added_mass_k)
 
     def after_step(self, t_s: float, dt_s: float, canopy_airspeed_mps: float, drag_force_n: float,
-                   rho_kg_m3: float) -> None:
-        """Once per accepted step: latch disreef V_0, advance the wake."""
+                   rho_kg_m3: float, filling_speed_mps: float | None = None) -> None:
+        """Once per accepted step: latch disreef V_0, advance the wake.
+
+        ``filling_speed_mps`` is the V_0 a disreef stage latches (seed 002 eq. 31), the airspeed of the body
+        ``v0_reference`` names, as at line stretch; None: the canopy's airspeed.
+        """
         if not self.started:
             return
-        self.inflation.update(t_s, canopy_airspeed_mps)
+        self.inflation.update(t_s, canopy_airspeed_mps if filling_speed_mps is None else filling_speed_mps)
         if self.wake is not None:
             self.wake.observe(t_s, dt_s, canopy_airspeed_mps, drag_force_n, self.added_mass_kg(t_s, rho_kg_m3),
                               rho_kg_m3)

@@ -71,23 +71,23 @@ class ChainCanopy:
         if not train.stretched:
             return tr.NodeLoads(zeros, zeros, zeros, zeros, wind_x_mps=wind)
         rho = self.density(z)
+        a = train.anchor_index
+        v_rel = math.hypot(vx - wind, vz)
+        # V_0 of t_f = C sqrt(S)/V_0 (seed 002 eq. 31) at line stretch and at each disreef: the same body's airspeed
+        v_fill = self._airspeed(train, a, float(train.nodes[a, tr.NZ])) if self.aero.v0_reference == "vehicle" \
+            else v_rel
         if not self.aero.started:
             self.t_line_stretch_s = float(train.sc[tr.S_TLS])
-            a = train.anchor_index
-            if self.aero.v0_reference == "vehicle":
-                v0 = self._airspeed(train, a, float(train.nodes[a, tr.NZ]))
-            else:
-                v0 = math.hypot(vx - wind, vz)
+            v0 = v_fill
             self.v0_mps = v0
             self.q_line_stretch_pa = 0.5 * rho * v0 * v0
             self.aero.line_stretch(self.t_line_stretch_s, v0)
             # from here the inflating canopy's drag area carries its drag: the packed bundle's
             # cross-flow drag (train member drag) would count it twice
             train.set_member_drag("canopy", 0.0)
-        v_rel = math.hypot(vx - wind, vz)
         if self._t_prev is not None and t_s > self._t_prev:
             self.aero.after_step(t_s, t_s - self._t_prev, v_rel, 0.5 * rho * v_rel * v_rel * self.aero.drag_area_m2(t_s),
-                                 rho)
+                                 rho, v_fill)
         self._t_prev = t_s
         w = self._canopy_weights(train)
         cds = self.aero.drag_area_m2(t_s)
@@ -95,7 +95,6 @@ class ChainCanopy:
         mad = self.aero.added_mass_rate_kg_s(t_s, rho)
         # canopy axis: from the UAV hard point to the canopy centroid (along the riser)
         nd = train.nodes
-        a = train.anchor_index
         ax, az = x - nd[a, tr.NX], z - nd[a, tr.NZ]
         la = math.hypot(ax, az)
         ux, uz = (ax / la, az / la) if la > 1e-6 else (1.0, 0.0)
