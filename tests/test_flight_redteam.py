@@ -206,3 +206,11 @@ def test_a_flight_temperature_other_than_the_environments_is_an_error_naming_bot
     raw["flight"] = {"temperature_offset_k": 30}
     path.write_text(yaml.safe_dump(raw))
     assert load_closed_loop_scenario(path).flight.temperature_offset_k == 30.0
+
+
+@pytest.mark.parametrize("text", ["spin@nan", "spin@inf", "telemetry_loss@5:nan", "telemetry_loss@5:-1", "free_fall@-inf"])
+def test_sitl_failure_with_a_non_finite_time_is_an_error(text):
+    """``chute_sitl --failure spin@nan`` was accepted and never spun (t >= NaN is false; make_flight sets the
+    flight failure past FlightConfig's checks); ``telemetry_loss@5:nan`` was never silent."""
+    with pytest.raises(ValueError, match=re.escape(text)):
+        Failure.parse(text)

@@ -89,6 +89,8 @@ class Failure:
             raise ValueError(f"failure {text!r}: expected KIND@T[:DURATION]") from None
         if failure.kind not in FAILURES:
             raise ValueError(f"failure kind {failure.kind!r}: choose from {FAILURES}")
+        if not math.isfinite(failure.at_s) or not failure.duration_s > 0:  # NaN: never fails, never silent
+            raise ValueError(f"failure {text!r}: T must be finite and DURATION > 0 s")
         return failure
 
 
