@@ -214,3 +214,21 @@ def test_sitl_failure_with_a_non_finite_time_is_an_error(text):
     flight failure past FlightConfig's checks); ``telemetry_loss@5:nan`` was never silent."""
     with pytest.raises(ValueError, match=re.escape(text)):
         Failure.parse(text)
+
+
+# -- the autopilot's throttle follows the commanded flight path, not the sink it is in ---------------------
+
+def test_a_turn_at_the_lift_limit_does_not_idle_the_engine_while_below_the_commanded_height():
+    """A 70° turn at 35 m/s EAS (the closed-loop cruise speed; the 1 g stall is 23 m/s, so C_L,max cannot give
+    n = 2.92): the thrust law was drag + W sin(γ) + speed term with the *actual* γ, so once the UAV sank the
+    engine went to idle (0 N from 5.85 s while 5+ m low and sinking) and it lost 160 m in 20 s (12 m/s sink).
+    TECS sets the throttle from the demanded energy rate, i.e. the commanded γ: the engine now works and the
+    UAV sags 42 m at most, recovering."""
+    cfg = {"height_m": 300.0, "speed_mps": 35.0,
+           "manoeuvres": [{"kind": "turn", "t_s": 1.0, "duration_s": 20.0, "bank_deg": 70.0}]}
+    samples = FlightEmulator(FlightConfig.from_dict(cfg)).run(21.0)
+    idle_low = [s.t_s for s in samples[1:] if s.height_agl_m < 295.0 and s.thrust_n == 0.0]
+    assert idle_low == [], f"engine idle while more than 5 m below the commanded 300 m at t = {idle_low[:3]}... s"
+    lowest = min(s.height_agl_m for s in samples)
+    assert lowest > 240.0, f"lowest {lowest:.1f} m in a commanded level 70° turn at 35 m/s (limit 240 m; idle: 140 m)"
+    assert samples[-1].height_agl_m > lowest + 3.0, "it climbs back towards 300 m"

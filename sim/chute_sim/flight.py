@@ -11,7 +11,8 @@ Translational model (3-D point mass, Earth frame north/east/up, flat Earth, stil
 A simple autopilot (TECS-like) flies it: bank φ follows the commanded bank at a limited roll rate;
 the load factor n is chosen for the commanded flight-path angle,
 n cos φ = cos γ + V k_γ (γ_cmd − γ)/g, γ_cmd from the height error with climb/sink limits; thrust
-holds the equivalent airspeed (TAS = EAS sqrt(ρ0/ρ), as ArduPilot's TECS); the vertical
+T = D + W sin γ_cmd + m k_V (V_cmd − V) holds the equivalent airspeed (TAS = EAS sqrt(ρ0/ρ), as
+ArduPilot's TECS) on the commanded path (the demanded energy rate, not the sink it is in); the vertical
 acceleration it commands is limited to ``vert_acc_max_mps2`` (TECS_VERT_ACC). C_L is capped at C_L,max. Attitude: roll = φ, pitch θ from sin θ = sin γ cos α + cos γ sin α cos φ
 (α = C_L / C_Lα), yaw = track heading; body rates p, q, r from the Euler-angle rates (p = φ̇ − ψ̇ sin θ,
 q = θ̇ cos φ + ψ̇ cos θ sin φ, r = −θ̇ sin φ + ψ̇ cos θ cos φ).
@@ -486,7 +487,7 @@ class FlightEmulator:
             if engine_out:
                 thrust = 0.0
             else:
-                thrust = drag + weight * math.sin(gamma) + cfg.mass_kg * cfg.k_speed_per_s * (speed_cmd - speed)
+                thrust = drag + weight * math.sin(gamma_cmd) + cfg.mass_kg * cfg.k_speed_per_s * (speed_cmd - speed)
                 thrust = max(0.0, min(cfg.thrust_max_n, thrust))
         lift_dir = self._lift_dir(e_v, self.bank_rad)
         lift, drag = cl * qs, cd * qs
