@@ -84,3 +84,33 @@ def test_disreef_filling_time_takes_v0_from_the_same_body_as_line_stretch():
     tf = inf._stage_tf_s[1]
     assert abs(tf / tf_ref - 1) < 0.01, (f"disreef t_f = 3 sqrt(190)/V_0 with V_0 = UAV airspeed {v_uav:.2f} m/s: "
                                          f"{tf_ref:.3f} s (seed 002 eq. 31), ours {tf:.3f} s, tol 1 %")
+
+
+def test_wake_gap_at_shedding_follows_both_bodies_from_the_force_peak():
+    """Seed 002 eq. 39, dL_a/dt = V_p − V_a, from t_Fx on: the shed wake starts one radius behind the canopy at the
+    opening-force peak. The peak is only recognised once the drag has fallen 10 % (0.29 s later in the Fig. 6 case
+    at V_0/V_cr = 3); the wake's speed was coasted over that delay but its gap was set to R_a at detection, as if
+    both had stood still. Synthetic history: drag peaks at 1.0 s, canopy speed 60 − 40 t m/s."""
+    from chute_sim.wake import WakeRecontact
+
+    w = WakeRecontact()
+    rho, ma, dt = 1.225, 50.0, 1e-3
+    t, canopy_dist, t_shed = 0.0, 0.0, None
+    while t_shed is None and t < 3.0:
+        t += dt
+        v = 60.0 - 40.0 * t
+        drag = 1000.0 * (t if t <= 1.0 else 1.0 - 0.5 * (t - 1.0))
+        if t > 1.0 + 1e-12:
+            canopy_dist += v * dt
+        w.observe(t, dt, v, drag, ma, rho)
+        if w.shed:
+            t_shed = t
+    assert t_shed is not None and t_shed > 1.1
+    radius = (3.0 * ma / (4.0 * math.pi * rho)) ** (1.0 / 3.0)
+    kappa = 1.5 * w.c_f / radius
+    v_peak = 60.0 - 40.0 * 1.0
+    wake_dist = math.log(1.0 + kappa * v_peak * (t_shed - 1.0)) / kappa
+    expected = radius + canopy_dist - wake_dist
+    assert abs(w.gap_m - expected) < 0.01 * radius, (
+        f"gap at shedding ({t_shed:.3f} s): R_a + ∫V_p dt − ∫V_a dt from t_Fx = {expected:.3f} m (R_a {radius:.3f} m), "
+        f"ours {w.gap_m:.3f} m")

@@ -190,7 +190,11 @@ def validation_rows() -> list[Row]:
     hi = {r: wake_cd_inf(r)[0] for r in (6.0, 8.0)}
     rows.append(Row("wake_low", "wake recontact, C_f = 0.04: no drag dip at low V_0/V_cr",
                     "no collapse below V_0/V_cr ≈ 4–6", " / ".join(f"{r:g}: C_D^inf {c:.3f}" for r, c in lo.items()),
-                    "—", f"> {WAKE_DIP}", all(c > WAKE_DIP for c in lo.values())))
+                    "—", f"> {WAKE_DIP}", all(c > WAKE_DIP for c in lo.values()),
+                    "" if all(c > WAKE_DIP for c in lo.values()) else
+                    "with the shed wake's gap following eq. 39 from the force peak (not set to R_a when the peak "
+                    "is recognised, 0.29 s later) our law dips 5 % at V_0/V_cr = 3, below the published onset; "
+                    "no collapse at any ratio"))
     rows.append(Row("wake_high", "wake recontact, C_f = 0.04: drag dips at high V_0/V_cr",
                     "dip/collapse above V_0/V_cr ≈ 4–6 (seed 002 Fig. 7)",
                     " / ".join(f"{r:g}: C_D^inf {c:.3f}" for r, c in hi.items()), "—", f"< {WAKE_DIP}",

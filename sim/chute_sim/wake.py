@@ -54,6 +54,7 @@ class WakeRecontact:
     _peak_speed_mps: float = 0.0
     _peak_mass_kg: float = 0.0
     _peak_t_s: float = 0.0
+    _canopy_dist_m: float = 0.0  # distance the canopy has flown (air-relative) since the running force peak
     _factor: float = 1.0
 
     def drag_factor(self) -> float:
@@ -73,14 +74,20 @@ class WakeRecontact:
                 self._peak_speed_mps = canopy_speed_mps
                 self._peak_mass_kg = added_mass_kg
                 self._peak_t_s = t_s
-            elif drag_force_n < PEAK_DROP_FRACTION * self._peak_force_n and self._peak_mass_kg > 0:
+                self._canopy_dist_m = 0.0
+                return
+            self._canopy_dist_m += canopy_speed_mps * dt_s  # eq. 39's V_p term, integrated like the later steps
+            if drag_force_n < PEAK_DROP_FRACTION * self._peak_force_n and self._peak_mass_kg > 0:
                 self.shed = True
                 self.t_shed_s = self._peak_t_s
                 self.wake_mass_kg = self._peak_mass_kg
                 self.radius_m = (3.0 * self.wake_mass_kg / (4.0 * math.pi * rho_kg_m3)) ** (1.0 / 3.0)
-                # Wake leaves at t_Fx with the canopy's speed there, then coasts under friction to now.
-                self.speed_mps = self._coast(self._peak_speed_mps, t_s - self._peak_t_s, rho_kg_m3)
-                self.gap_m = self.radius_m
+                # Wake leaves at t_Fx with the canopy's speed there, one radius behind it, then coasts under
+                # friction to now; the gap follows eq. 39 over that time (the peak is recognised only now).
+                tau = t_s - self._peak_t_s
+                self.speed_mps = self._coast(self._peak_speed_mps, tau, rho_kg_m3)
+                self.gap_m = self.radius_m + self._canopy_dist_m - self._coast_distance(self._peak_speed_mps, tau,
+                                                                                         rho_kg_m3)
             return
         self.speed_mps = self._coast(self.speed_mps, dt_s, rho_kg_m3)
         self.gap_m += (canopy_speed_mps - self.speed_mps) * dt_s
@@ -96,7 +103,15 @@ class WakeRecontact:
         self._factor = (max(v_eff, 0.0) / canopy_speed_mps) ** 2 if canopy_speed_mps > 0 else 1.0
         self.min_factor = min(self.min_factor, self._factor)
 
+    def _kappa(self, rho_kg_m3: float) -> float:
+        """``κ = C_f (ρ/2) 4πR² / m`` = 1.5 C_f / R of eq. 35 (1/m)."""
+        return self.c_f * 0.5 * rho_kg_m3 * 4.0 * math.pi * self.radius_m**2 / self.wake_mass_kg
+
     def _coast(self, v_mps: float, dt_s: float, rho_kg_m3: float) -> float:
-        """Exact solution of ``dV/dt = −κ V²``, ``κ = C_f (ρ/2) 4πR² / m`` = 1.5 C_f / R (eq. 35)."""
-        kappa = self.c_f * 0.5 * rho_kg_m3 * 4.0 * math.pi * self.radius_m**2 / self.wake_mass_kg
-        return v_mps / (1.0 + kappa * v_mps * dt_s)
+        """Exact solution of ``dV/dt = −κ V²`` (eq. 35)."""
+        return v_mps / (1.0 + self._kappa(rho_kg_m3) * v_mps * dt_s)
+
+    def _coast_distance(self, v_mps: float, dt_s: float, rho_kg_m3: float) -> float:
+        """Distance flown in ``dt_s`` under ``dV/dt = −κ V²`` from ``v_mps``: ``ln(1 + κ V t)/κ`` (eq. 35)."""
+        kappa = self._kappa(rho_kg_m3)
+        return math.log1p(kappa * v_mps * dt_s) / kappa if kappa > 0.0 else v_mps * dt_s
