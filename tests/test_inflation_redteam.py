@@ -114,3 +114,20 @@ def test_wake_gap_at_shedding_follows_both_bodies_from_the_force_peak():
     assert abs(w.gap_m - expected) < 0.01 * radius, (
         f"gap at shedding ({t_shed:.3f} s): R_a + ∫V_p dt − ∫V_a dt from t_Fx = {expected:.3f} m (R_a {radius:.3f} m), "
         f"ours {w.gap_m:.3f} m")
+
+
+def test_eq42_lines_keep_their_mass_when_the_rest_length_grows_by_e_n():
+    """canopy_aero.line_eq42_*: the slack length l_s(1 + E_n) of seed 002 eq. 41 is the same lines, not more of
+    them; the member was lengthened at the same linear density, so E_n = 0.1 made the lines 10 % heavier in the
+    chain than the parachute mass the summary's V_cr counts."""
+    from chute_sim.canopy_aero import eq42_suspension_lines
+    from chute_sim.scenario import builtin_scenario_path, load_scenario
+
+    sc = load_scenario(builtin_scenario_path("uav_open_150m_p20"))
+    sl = sc.member("suspension_lines")
+    cfg = {"line_eq42_strength_n": 2000.0, "line_eq42_elongation_at_strength": 0.2,
+           "line_eq42_elongation_at_load_start": 0.1}
+    out = eq42_suspension_lines(sl, cfg)
+    assert out.length_m == sl.length_m * 1.1
+    assert abs(out.total_mass_kg / sl.total_mass_kg - 1) < 1e-12, (
+        f"suspension lines {sl.total_mass_kg:.4f} kg, with eq. 42 rest length {out.total_mass_kg:.4f} kg")

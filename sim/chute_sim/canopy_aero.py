@@ -157,7 +157,9 @@ def eq42_suspension_lines(member: "sc.MemberSpec", cfg: dict[str, Any] | None) -
         return member
     e_n = c["line_eq42_elongation_at_load_start"]
     ea = axial_stiffness_ea_n(c["line_eq42_strength_n"], c["line_eq42_elongation_at_strength"], e_n) * (1.0 + e_n)
-    return dataclasses.replace(member, length_m=member.length_m * (1.0 + e_n), ea_n=ea, force_strain=None)
+    # the same lines, slack up to l_s(1 + E_n): their mass stays (linear density over the longer rest length)
+    mass = {} if member.mass_kg is not None else {"linear_density_kg_m": member.linear_density_kg_m / (1.0 + e_n)}
+    return dataclasses.replace(member, length_m=member.length_m * (1.0 + e_n), ea_n=ea, force_strain=None, **mass)
 
 
 def wind_from(cfg: dict[str, Any] | None) -> Wind:
