@@ -232,3 +232,21 @@ def test_a_turn_at_the_lift_limit_does_not_idle_the_engine_while_below_the_comma
     lowest = min(s.height_agl_m for s in samples)
     assert lowest > 240.0, f"lowest {lowest:.1f} m in a commanded level 70° turn at 35 m/s (limit 240 m; idle: 140 m)"
     assert samples[-1].height_agl_m > lowest + 3.0, "it climbs back towards 300 m"
+
+
+def test_sitl_scenario_flies_the_environments_atmosphere_like_the_plant(tmp_path):
+    """``chute_sitl --scenario`` read the flight section alone (load_flight_config), so with a −55 K
+    scenario it flew an ISA day while a plant with the same file flies −55 K and converts the sitl's EAS
+    at −55 K. Both now take the environment's offset, and both refuse a different flight one."""
+    import yaml
+
+    from chute_sim.flight import load_flight_config
+    from chute_sim.scenario import builtin_scenario_path
+
+    assert load_flight_config(builtin_scenario_path("uav_open_300m_m40")).temperature_offset_k == -55.0
+    raw = yaml.safe_load(builtin_scenario_path("uav_open_300m_m40").read_text())
+    raw["flight"] = {"temperature_offset_k": 0.0}
+    path = tmp_path / "two_days.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    with pytest.raises(ValueError, match=r"flight.temperature_offset_k=0.0 .*environment.temperature_offset_k=-55.0"):
+        load_flight_config(path)

@@ -214,12 +214,33 @@ def _check_keys(where: str, data: dict, cls: type) -> None:
         raise ValueError(f"{where}: unknown key(s) {unknown}")
 
 
+def flight_in_atmosphere(flight: Any, environment_temperature_offset_k: float) -> Any:
+    """The ``flight:`` section flying the scenario environment's ISA + ΔT: the UAV holds EAS in the air
+    the recovery physics flies through after fire (REFERENCE §4), so a missing ``temperature_offset_k``
+    is the environment's and a different one is an error naming both. A non-mapping is returned as it is
+    (``FlightConfig.from_dict`` names that error)."""
+    if flight is not None and not isinstance(flight, dict):
+        return flight
+    flight = dict(flight or {})
+    dt_k = flight.setdefault("temperature_offset_k", environment_temperature_offset_k)
+    if isinstance(dt_k, (int, float)) and not isinstance(dt_k, bool) and dt_k != environment_temperature_offset_k:
+        raise ValueError(f"flight.temperature_offset_k={float(dt_k)} differs from environment.temperature_offset_k="
+                         f"{environment_temperature_offset_k}: the UAV flies the recovery's atmosphere (leave the "
+                         "flight's out to use the environment's)")
+    return flight
+
+
 def load_flight_config(path: str | Path) -> FlightConfig:
-    """Read the ``flight:`` section of a scenario YAML file (missing section = all defaults)."""
+    """Read the ``flight:`` section of a scenario YAML file (missing section = all defaults) in the
+    environment's atmosphere (:func:`flight_in_atmosphere`; ``environment.temperature_offset_k``, default 0)."""
     import yaml
 
     doc = yaml.safe_load(Path(path).read_text()) or {}
-    return FlightConfig.from_dict(doc.get("flight"))
+    env = doc.get("environment") if isinstance(doc.get("environment"), dict) else {}
+    env_dt_k = env.get("temperature_offset_k", 0.0)
+    if isinstance(env_dt_k, bool) or not isinstance(env_dt_k, (int, float)):
+        raise ValueError(f"environment.temperature_offset_k={env_dt_k!r} must be a number")
+    return FlightConfig.from_dict(flight_in_atmosphere(doc.get("flight"), float(env_dt_k)))
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,7 @@ from chute_sim import train as tr
 from chute_sim.canopy_aero import wind_from
 from chute_sim.attitude import ATTITUDE_FIELDS, Attitude
 from chute_sim.flight import (LANDED_IN_AIR, LANDED_ON_GROUND, RHO0_KGPM3, FlightConfig, FlightEmulator, FlightSample,
-                              air_density_kgpm3)
+                              air_density_kgpm3, flight_in_atmosphere)
 from chute_sim.scenario import (
     Scenario,
     ScenarioError,
@@ -96,7 +96,7 @@ class ClosedLoopScenario:
 def load_closed_loop_scenario(path: str | Path | None) -> ClosedLoopScenario:
     """Read a closed-loop scenario YAML (``None`` or ``""``: the shipped UAV scenario).
 
-    The flight flies the environment's ``temperature_offset_k`` (a different flight one is an error).
+    The flight flies the environment's ``temperature_offset_k`` (:func:`chute_sim.flight.flight_in_atmosphere`).
     Errors name the file and the field (``ScenarioError``), like ``chute-sim run``.
     """
     p = Path(path) if path else builtin_scenario_path(DEFAULT_SCENARIO)
@@ -106,17 +106,8 @@ def load_closed_loop_scenario(path: str | Path | None) -> ClosedLoopScenario:
     raw = copy.deepcopy(raw)
     flight_raw = raw.pop("flight", None)
     physics = scenario_from_dict(raw, str(p))
-    # one atmosphere: the UAV holds EAS in the air the recovery physics flies through after fire
-    env_dt_k = physics.environment["temperature_offset_k"]
-    if flight_raw is None or isinstance(flight_raw, dict):
-        flight_raw = dict(flight_raw or {})
-        dt_k = flight_raw.setdefault("temperature_offset_k", env_dt_k)
-        if isinstance(dt_k, (int, float)) and not isinstance(dt_k, bool) and dt_k != env_dt_k:
-            raise ScenarioError(f"{p}: flight.temperature_offset_k={float(dt_k)} differs from "
-                                f"environment.temperature_offset_k={env_dt_k}: the UAV flies the recovery's "
-                                "atmosphere (leave the flight's out to use the environment's)")
     try:
-        flight = FlightConfig.from_dict(flight_raw)
+        flight = FlightConfig.from_dict(flight_in_atmosphere(flight_raw, physics.environment["temperature_offset_k"]))
     except (TypeError, ValueError) as exc:
         raise ScenarioError(f"{p}: {exc}") from None
     return ClosedLoopScenario(physics, flight, str(p))
