@@ -192,20 +192,27 @@ def test_the_flight_flies_the_scenarios_atmosphere_so_the_dynamic_pressure_at_fi
 
 
 def test_a_flight_temperature_other_than_the_environments_is_an_error_naming_both(tmp_path):
-    import yaml
-
     from chute_recovery.plant_core import load_closed_loop_scenario
-    from chute_sim.scenario import ScenarioError, builtin_scenario_path
+    from chute_sim.scenario import ScenarioError
 
-    raw = yaml.safe_load(builtin_scenario_path("uav_open_300m_p45").read_text())
-    raw["flight"] = {"temperature_offset_k": 0.0}
-    path = tmp_path / "two_days.yaml"
-    path.write_text(yaml.safe_dump(raw))
+    path = scenario_with_flight_temperature(tmp_path, "uav_open_300m_p45", 0.0)
     with pytest.raises(ScenarioError, match=r"flight.temperature_offset_k=0.0 .*environment.temperature_offset_k=30.0"):
         load_closed_loop_scenario(path)
-    raw["flight"] = {"temperature_offset_k": 30}
-    path.write_text(yaml.safe_dump(raw))
+    path = scenario_with_flight_temperature(tmp_path, "uav_open_300m_p45", 30)
     assert load_closed_loop_scenario(path).flight.temperature_offset_k == 30.0
+
+
+def scenario_with_flight_temperature(tmp_path, name: str, dt_k: float):
+    """The shipped scenario ``name`` with a flight section of its own temperature offset, as a file."""
+    import yaml
+
+    from chute_sim.scenario import builtin_scenario_path
+
+    raw = yaml.safe_load(builtin_scenario_path(name).read_text())
+    raw["flight"] = {"temperature_offset_k": dt_k}
+    path = tmp_path / f"{name}_flight_{dt_k}.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    return path
 
 
 @pytest.mark.parametrize("text", ["spin@nan", "spin@inf", "telemetry_loss@5:nan", "telemetry_loss@5:-1", "free_fall@-inf"])
@@ -238,15 +245,10 @@ def test_sitl_scenario_flies_the_environments_atmosphere_like_the_plant(tmp_path
     """``chute_sitl --scenario`` read the flight section alone (load_flight_config), so with a −55 K
     scenario it flew an ISA day while a plant with the same file flies −55 K and converts the sitl's EAS
     at −55 K. Both now take the environment's offset, and both refuse a different flight one."""
-    import yaml
-
     from chute_sim.flight import load_flight_config
     from chute_sim.scenario import builtin_scenario_path
 
     assert load_flight_config(builtin_scenario_path("uav_open_300m_m40")).temperature_offset_k == -55.0
-    raw = yaml.safe_load(builtin_scenario_path("uav_open_300m_m40").read_text())
-    raw["flight"] = {"temperature_offset_k": 0.0}
-    path = tmp_path / "two_days.yaml"
-    path.write_text(yaml.safe_dump(raw))
+    path = scenario_with_flight_temperature(tmp_path, "uav_open_300m_m40", 0.0)
     with pytest.raises(ValueError, match=r"flight.temperature_offset_k=0.0 .*environment.temperature_offset_k=-55.0"):
         load_flight_config(path)
