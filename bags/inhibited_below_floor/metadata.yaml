@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 9343054159
+    nanoseconds: 9926212514
   starting_time:
-    nanoseconds_since_epoch: 1797081170469932267
-  message_count: 1668
+    nanoseconds_since_epoch: 1797085245044358731
+  message_count: 1671
   topics_with_message_count:
   - topic_metadata:
       name: /parameter_events
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_e28ce254ca8abc06abf92773b74602cdbf116ed34fbaf294fb9f81da9f318eac
-    message_count: 7
+    message_count: 9
   - topic_metadata:
       name: /loads/events
       type: chute_msgs/msg/LoadEvent
@@ -138,7 +138,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_0ea2abb71d12ed70bcdcf336c008336a810e39e4e00965b10fd0e253bbabde3f
-    message_count: 29
+    message_count: 30
   - topic_metadata:
       name: /plant/canopy
       type: chute_msgs/msg/CanopyState
@@ -366,9 +366,9 @@ rosbag2_bagfile_information:
   files:
   - path: inhibited_below_floor_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797081170469932267
+      nanoseconds_since_epoch: 1797085245044358731
     duration:
-      nanoseconds: 9343054159
-    message_count: 1668
+      nanoseconds: 9926212514
+    message_count: 1671
   custom_data: {}
   ros_distro: kilted

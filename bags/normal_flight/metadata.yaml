@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 27491788392
+    nanoseconds: 27883847081
   starting_time:
-    nanoseconds_since_epoch: 1797081181452917050
-  message_count: 5362
+    nanoseconds_since_epoch: 1797085256730390367
+  message_count: 5363
   topics_with_message_count:
   - topic_metadata:
       name: /parameter_events
@@ -52,6 +52,50 @@ rosbag2_bagfile_information:
       type_description_hash: RIHS01_e28ce254ca8abc06abf92773b74602cdbf116ed34fbaf294fb9f81da9f318eac
     message_count: 20
   - topic_metadata:
+      name: /recovery/fire
+      type: chute_msgs/msg/FireEvent
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: unknown
+        depth: 0
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_d61d29d2677b0bb3c45147d0af2b44bdab5bc15c15f5bb3f61fcd1df3131ff3b
+    message_count: 0
+  - topic_metadata:
+      name: /recovery/trigger_status
+      type: chute_msgs/msg/TriggerStatus
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: unknown
+        depth: 0
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_0ea2abb71d12ed70bcdcf336c008336a810e39e4e00965b10fd0e253bbabde3f
+    message_count: 63
+  - topic_metadata:
       name: /loads/events
       type: chute_msgs/msg/LoadEvent
       serialization_format: cdr
@@ -96,14 +140,14 @@ rosbag2_bagfile_information:
       type_description_hash: RIHS01_39562fce9b7b5b54f002fd6fc092a1a75095588818393f1f57a4633a871d6201
     message_count: 0
   - topic_metadata:
-      name: /recovery/fire
-      type: chute_msgs/msg/FireEvent
+      name: /uav/altitude
+      type: chute_msgs/msg/Altitude
       serialization_format: cdr
       offered_qos_profiles:
       - history: unknown
         depth: 0
-        reliability: reliable
-        durability: transient_local
+        reliability: best_effort
+        durability: volatile
         deadline:
           sec: 9223372036
           nsec: 854775807
@@ -115,17 +159,17 @@ rosbag2_bagfile_information:
           sec: 9223372036
           nsec: 854775807
         avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_d61d29d2677b0bb3c45147d0af2b44bdab5bc15c15f5bb3f61fcd1df3131ff3b
-    message_count: 0
+      type_description_hash: RIHS01_032eb99a7a00e0bc5573682a9013ae2872812a101f00d63fd5069fef737d1afa
+    message_count: 1300
   - topic_metadata:
-      name: /recovery/trigger_status
-      type: chute_msgs/msg/TriggerStatus
+      name: /uav/attitude
+      type: chute_msgs/msg/Attitude
       serialization_format: cdr
       offered_qos_profiles:
       - history: unknown
         depth: 0
-        reliability: reliable
-        durability: transient_local
+        reliability: best_effort
+        durability: volatile
         deadline:
           sec: 9223372036
           nsec: 854775807
@@ -137,8 +181,30 @@ rosbag2_bagfile_information:
           sec: 9223372036
           nsec: 854775807
         avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_0ea2abb71d12ed70bcdcf336c008336a810e39e4e00965b10fd0e253bbabde3f
-    message_count: 62
+      type_description_hash: RIHS01_5752c75e0f361fe19fa09bdf62998ef22fd02d020d7764061da1fe0bf8e782a1
+    message_count: 1300
+  - topic_metadata:
+      name: /uav/status
+      type: chute_msgs/msg/AutopilotStatus
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: unknown
+        depth: 0
+        reliability: best_effort
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_d534fe60390d6e773c10568a69a2d85d2164554ae278af464d1a3adca2f8f7a0
+    message_count: 52
   - topic_metadata:
       name: /plant/canopy
       type: chute_msgs/msg/CanopyState
@@ -272,72 +338,6 @@ rosbag2_bagfile_information:
       type_description_hash: RIHS01_08f8a1d13923e5279f1ab1965be6f670636b4b1f5bab45b4fe0aeb65e5f8309f
     message_count: 1300
   - topic_metadata:
-      name: /uav/altitude
-      type: chute_msgs/msg/Altitude
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: unknown
-        depth: 0
-        reliability: best_effort
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_032eb99a7a00e0bc5573682a9013ae2872812a101f00d63fd5069fef737d1afa
-    message_count: 1300
-  - topic_metadata:
-      name: /uav/attitude
-      type: chute_msgs/msg/Attitude
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: unknown
-        depth: 0
-        reliability: best_effort
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_5752c75e0f361fe19fa09bdf62998ef22fd02d020d7764061da1fe0bf8e782a1
-    message_count: 1300
-  - topic_metadata:
-      name: /uav/status
-      type: chute_msgs/msg/AutopilotStatus
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: unknown
-        depth: 0
-        reliability: best_effort
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_d534fe60390d6e773c10568a69a2d85d2164554ae278af464d1a3adca2f8f7a0
-    message_count: 52
-  - topic_metadata:
       name: /uav/velocity
       type: chute_msgs/msg/Velocity
       serialization_format: cdr
@@ -366,9 +366,9 @@ rosbag2_bagfile_information:
   files:
   - path: normal_flight_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797081181452917050
+      nanoseconds_since_epoch: 1797085256730390367
     duration:
-      nanoseconds: 27491788392
-    message_count: 5362
+      nanoseconds: 27883847081
+    message_count: 5363
   custom_data: {}
   ros_distro: kilted
