@@ -109,6 +109,11 @@ def test_cli_mortar_chain_halving(tmp_path, capsys):
                                    "t_line_stretch_s", "t_bag_strip_s"}
     _verdict_consistent(rep)
     assert rep["changes"]["t_line_stretch_s"]["relative_change"] < 0.01  # line stretch is resolution-stable
+    ro = conv["round_off"]  # every solver path runs the round-off check
+    assert set(ro["changes"]) == set(rep["changes"]) and len(ro["perturbation"]["factors"]) == 4
+    _verdict_consistent(ro)
+    # B/L-2 to bag strip: a 2e-12 change of g moves the peaks by 0.25 % (2026-12-12), within issue 3's 5 %
+    assert ro["converged"], {p: c["relative_change"] for p, c in ro["changes"].items()}
 
 
 def test_round_off_check_tells_a_chaotic_quantity_from_a_steady_one():

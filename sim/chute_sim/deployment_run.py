@@ -179,7 +179,8 @@ class DeploymentCli:
         """Chain: re-run at half the element length; Poole: at twice the stations and half the step.
 
         :func:`chute_sim.convergence.compare_summaries` of the peak tensions at the vehicle and in the lines
-        (limit 5 %, issue 3) and the line-stretch and bag-strip times (information).
+        (limit 5 %, issue 3) and the line-stretch and bag-strip times (information); and ``round_off``,
+        g × (1 ± 1e-12) (:func:`chute_sim.convergence.check_round_off`), as on the other solver paths.
         """
         import copy
 
@@ -196,4 +197,6 @@ class DeploymentCli:
         limits: dict[str, float | None] = {**cv.peak_tension_limits(("vehicle_attachment", "suspension_lines_total")),
                                            "t_line_stretch_s": None, "t_bag_strip_s": None}
         return {"element_halving" if summary["solver"] == "chain" else "station_doubling":
-                cv.compare_summaries(summary, f, limits)}
+                cv.compare_summaries(summary, f, limits),
+                "round_off": cv.check_round_off(self.sc, summary, lambda sc: run_deployment(sc, summary["solver"]),
+                                                limits)}
