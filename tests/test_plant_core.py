@@ -89,7 +89,8 @@ def test_external_state_ground_from_relative_home_speed_from_ground_velocity():
     feed(tr, 1.0)
     st, problem = tr.fire_state(1.1)
     assert problem == "" and st is not None
-    assert st.altitude_amsl_m == 412.0 and st.ground_amsl_m == pytest.approx(112.0), "amsl - relative-to-home"
+    assert st.altitude_amsl_m == pytest.approx(412.0 - 3.0 * 0.1), "the 0.1 s old altitude moved on at -3 m/s"
+    assert st.ground_amsl_m == pytest.approx(112.0), "measured amsl - relative-to-home"
     assert st.ground_source == "relative_home" and st.speed_source == "ground_velocity"
     assert st.horizontal_speed_mps == pytest.approx(math.hypot(30.0, -12.0)), "hypot(north, east)"
     assert st.vertical_speed_mps == pytest.approx(-3.0) and st.armed and st.yaw_rad == pytest.approx(0.4)
@@ -125,6 +126,17 @@ def test_bad_external_messages_are_rejected_counted_and_change_nothing(call, rea
     assert rejection is not None and reason in rejection, f"rejection {rejection!r}, expected {reason!r}"
     assert sum(tr.rejected.values()) == 1, dict(tr.rejected)
     assert tr.fire_state(1.0)[0] == before, "a rejected message leaves the state as it was"
+
+
+def test_a_stale_altitude_is_moved_on_at_its_vertical_speed_before_the_fire():
+    """A fire 0.7 s after the last altitude of a 40 m/s sink starts the physics 28 m lower than that sample, over
+    the same ground (before: at the sample's altitude, 28 m too high)."""
+    tr = ExternalUavTracker()
+    feed(tr, 1.0, vs=-40.0, up=-40.0)
+    st, problem = tr.fire_state(1.7)
+    assert st is not None and "stale" in problem, problem
+    assert st.altitude_amsl_m == pytest.approx(412.0 - 40.0 * 0.7) and st.ground_amsl_m == pytest.approx(112.0)
+    assert st.home_amsl_m == pytest.approx(112.0)
 
 
 def test_stale_state_fires_from_last_good_under_one_second_else_refuses():

@@ -341,18 +341,21 @@ class ExternalUavTracker:
             return None, "no vertical speed (neither /uav/altitude nor /uav/velocity has one)"
         if age > self.fallback_max_age_s:
             return None, problem + f"; the last good state is older than {self.fallback_max_age_s} s"
-        amsl = alt["altitude_amsl_m"]
+        measured = alt["altitude_amsl_m"]
         if math.isfinite(alt["altitude_terrain_m"]):
-            ground, ground_source = amsl - alt["altitude_terrain_m"], "terrain"
+            ground, ground_source = measured - alt["altitude_terrain_m"], "terrain"
         else:
-            ground, ground_source = amsl - alt["altitude_relative_m"], "relative_home"
+            ground, ground_source = measured - alt["altitude_relative_m"], "relative_home"
+        # the physics starts where the UAV is now: the altitude moved on at its vertical speed since it was
+        # measured (at a 40 m/s sink a 0.5 s old altitude is 20 m high; found by a red-team audit)
+        amsl = measured + vz * self.age_s("altitude", now_s)
         speed, speed_source = self.horizontal_speed(vel)
         if speed_source == "airspeed":
             speed = self.horizontal_true_airspeed(speed, vz, amsl)
         att, st = self.attitude or {}, self.status or {}
         state = ExternalFireState(
             x_m=self.x_m, altitude_amsl_m=amsl, ground_amsl_m=ground, ground_source=ground_source,
-            home_amsl_m=amsl - alt["altitude_relative_m"], horizontal_speed_mps=speed, speed_source=speed_source,
+            home_amsl_m=measured - alt["altitude_relative_m"], horizontal_speed_mps=speed, speed_source=speed_source,
             vertical_speed_mps=vz, yaw_rad=att.get("yaw_rad", math.nan),
             time_boot_ms=int(att.get("time_boot_ms", alt["time_boot_ms"])), armed=bool(st.get("armed", False)),
             age_s=age)
