@@ -67,7 +67,7 @@ from typing import Protocol
 
 import numpy as np
 
-from chute_sim.member_elements import canopy_element_masses, member_elements, merge_short_member_blocks  # noqa: F401
+from chute_sim.member_elements import member_elements, merge_short_member_blocks
 from chute_sim.scenario import MemberSpec
 
 try:  # numba is the fast path; the kernel is plain Python/numpy otherwise (slow, same results)
@@ -715,6 +715,7 @@ class Train:
         l0s, eas, cds, masses, fres, nls, cstarts, clens, drags, frics = [], [], [], [], [], [], [], [], [], []
         self.curve_s: list[float] = [0.0, 1.0]
         self.curve_f: list[float] = [0.0, 1.0]
+        curve_start: dict[int, int] = {}
         self._slices: dict[str, slice] = {}
         self.max_tangent_ea: list[float] = []
         for b in blocks:
@@ -733,12 +734,14 @@ class Train:
                 frics.append(b.friction_area_m2[e])
                 curve = b.curves[e]
                 if curve is not None:
-                    cstarts.append(len(self.curve_s))
+                    if id(curve) not in curve_start:  # one table per curve (a member's elements share it)
+                        curve_start[id(curve)] = len(self.curve_s)
+                        self.curve_s.extend(curve.strain.tolist())
+                        self.curve_f.extend(curve.force_n.tolist())
+                    cstarts.append(curve_start[id(curve)])
                     clens.append(len(curve.strain))
                     eas.append(b.n_lines[e] * curve.secant_ea_n(0.0))
                     self.max_tangent_ea.append(b.n_lines[e] * curve.max_tangent_ea_n())
-                    self.curve_s.extend(curve.strain.tolist())
-                    self.curve_f.extend(curve.force_n.tolist())
                 else:
                     cstarts.append(0)
                     clens.append(0)
