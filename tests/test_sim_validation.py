@@ -20,6 +20,7 @@ KEYS = [
     "halving_disp", "halving_extraction_line", "halving_canopy", "halving_suspension_line_each",
     "halving_suspension_lines_total", "halving_sling", "halving_vehicle_attachment", "timestep_halving", "flight_timestep_halving",
     "round_off_ground_10kg_p20", "round_off_uav_300m_35mps", "round_off_flight",
+    "short_link_extraction_line", "short_link_sling",
     "energy", "energy_whole_run", "no_nan", "stiffness_iteration", "strength",
     "ident_fit", "ident_disp", "ident_mass_disp", "ident_strength",
     "ident:deployment:mass_extraction", "ident:deployment:mass_sling", "ident:deployment:mass_lines",

@@ -275,6 +275,43 @@ def resolution_study(name: str, scales: tuple[float, ...] | None = None) -> list
     return convergence.resolution_study(sc, scales or STUDY_SCALES[name], run)
 
 
+#: Short-link check (issue 3: short stiff members must not force tiny steps): a 1 cm link, ground test to 0.85 s
+#: (past the snatch at 0.78 s); the reference is the joined model at 1/8 of the default elements.
+SHORT_LINK_M = 0.01
+SHORT_LINK_T_END_S = 0.85
+SHORT_LINK_REFERENCE_SCALE = 0.125
+
+
+@functools.lru_cache(maxsize=None)
+def short_link_summary(member: str, merge: bool = True, element_length_scale: float = 1.0) -> dict:
+    """ground_10kg_p20 with ``member`` 1 cm long (``numerics.merge_short_members`` = ``merge``)."""
+    raw = load_scenario(builtin_scenario_path("ground_10kg_p20")).to_dict()
+    raw["train"][member]["length_m"] = SHORT_LINK_M
+    raw["numerics"].update(t_end_s=SHORT_LINK_T_END_S, merge_short_members=merge,
+                           element_length_scale=element_length_scale)
+    return run_scenario(scenario_from_dict(raw, f"<ground_10kg_p20, 1 cm {member}>"))[0]
+
+
+def short_link_rows() -> list[Row]:
+    """A 1 cm extraction line or sling: joined in series to its neighbour it keeps the train's step and lands
+    near the fine-element peak; as a node of its own it sets a ~3.4× smaller step and rings."""
+    rows = []
+    dt0 = summary("ground_10kg_p20")["numerics"]["dt_s"]
+    for member in ("extraction_line", "sling"):
+        joined, apart = short_link_summary(member), short_link_summary(member, merge=False)
+        ref = short_link_summary(member, element_length_scale=SHORT_LINK_REFERENCE_SCALE)
+        pj, pa, pr = (x["peak_tension_n"][member] for x in (joined, apart, ref))
+        dtj, dta = joined["numerics"]["dt_s"], apart["numerics"]["dt_s"]
+        ok = dtj >= 0.9 * dt0 and abs(pj - pr) < abs(pa - pr) and bool(ref["numerics"]["merged_members"])
+        rows.append(Row(f"short_link_{member}", f"1 cm {member} joined in series (numerics.merge_short_members), "
+                        "ground test", "short stiff members do not force tiny steps everywhere (issue 3)",
+                        f"step {1e6 * dtj:.1f} µs (1 m default {1e6 * dt0:.1f} µs; as its own node {1e6 * dta:.1f} µs); "
+                        f"peak {pj:.0f} N vs {pr:.0f} N joined at ×{SHORT_LINK_REFERENCE_SCALE:g} elements "
+                        f"({_pct(pj, pr)}); as its own node {pa:.0f} N ({_pct(pa, pr)})", _pct(pj, pr),
+                        "step ≥ 0.9 × the default's; peak closer to the fine run than the unjoined one", ok))
+    return rows
+
+
 @functools.lru_cache(maxsize=None)
 def round_off_report(name: str) -> dict:
     """:func:`chute_sim.convergence.check_round_off` of a shipped scenario's peak tensions at default resolution."""
@@ -520,7 +557,7 @@ def validation_rows() -> list[Row]:
     return (rows + flight_halving_rows() + [flight_timestep_row()]
             + flight_halving_rows("uav_300m_35mps", "uav_halving", "deployment only, "
                                                                "no canopy inflation")
-            + round_off_rows() + identified_rows())
+            + round_off_rows() + short_link_rows() + identified_rows())
 
 
 def markdown(rows: list[Row], extra: str = "") -> str:
