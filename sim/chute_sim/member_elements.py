@@ -176,7 +176,7 @@ def _with_element(b: MemberElements, e: int, props: dict) -> MemberElements:
 
 def joined_element_name(first: str, second: str) -> str:
     """Name of a series element of two members in chain order, ``"extraction_line+canopy"`` (the snapshot's
-    ``element_member``: the loads node credits its tension to both, ``chute_recovery.loads_logic.JOINED_SEP``)."""
+    ``element_member``: the loads node splits it at :data:`JOINED_SEP` and credits its tension to both)."""
     return f"{first}{JOINED_SEP}{second}"
 
 

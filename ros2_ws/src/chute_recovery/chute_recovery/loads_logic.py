@@ -32,6 +32,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from chute_sim.member_elements import JOINED_SEP  # a series element of two joined members: "extraction_line+canopy"
+
 MEMBERS = ("extraction_line", "canopy", "suspension_line_each", "suspension_lines_total", "sling",
            "vehicle_attachment")
 # element_member names of the plant's train (chute_sim.scenario.MEMBER_ORDER) and accepted aliases
@@ -40,8 +42,7 @@ MEMBER_ALIASES = {
     "suspension_line": "suspension_lines", "lines": "suspension_lines", "sling": "sling", "riser": "sling",
 }
 # A series element the plant joined from two members (chute_sim.member_elements: a short link and its neighbour's
-# end element) is named after both, "extraction_line+canopy": it carries the tension of both.
-JOINED_SEP = "+"
+# end element) is named after both, joined by JOINED_SEP: it carries the tension of both.
 # the config field that rates each output member
 RATING_FIELDS = {"extraction_line": "extraction_line_rated_n", "canopy": "canopy_rated_n",
                  "suspension_line_each": "suspension_line_rated_n", "suspension_lines_total": "suspension_line_rated_n",
