@@ -42,6 +42,8 @@ from typing import Any
 
 from chute_sim.attitude import Attitude
 
+from chute_recovery import boot_time
+
 G_MPS2 = 9.80665  # standard gravity
 
 # States, numbered as in chute_msgs/TriggerStatus.msg
@@ -64,8 +66,7 @@ PERSIST_EPS_S = 1e-9  # round-off on stamp differences (e.g. 15 x 0.02 s != 0.3 
 REASONS_KEPT = 10  # length of TriggerStatus.rejection_reasons
 # Autopilot clock (time_boot_ms) against the stamps, for backlogs (see _AutopilotClock):
 CLOCK_DRIFT_S_PER_S = 1e-3  # the latency reference may rise 1 ms/s: two 100 ppm crystals drift <= 0.2 ms/s (5x)
-CLOCK_REBOOT_SLACK_S = 1.0  # time since boot that fits into the silence since the last sample (+ 1 s): a reboot
-CLOCK_RESYNC_S = 1.0  # samples refused as late for 1 s in a row: the latency changed for good, follow it
+CLOCK_RESYNC_S = boot_time.RESYNC_S  # samples refused as late for 1 s in a row: the latency changed for good
 CLOCK_LATE_PLAUSIBLE_S = 10.0  # later than this is another clock (reboot, other time base), not a link queue
 TICK_RATE_HZ = 50.0  # clock-driven decisions (data loss) per second: the trigger node's default, and offline replay's
 
@@ -392,7 +393,7 @@ class _AutopilotClock:
     constant, and its minimum the best latency seen. Lateness above it is the sample's extra age. The
     minimum may rise by ``CLOCK_DRIFT_S_PER_S`` (crystal drift). A new timeline (lateness 0) starts on the
     first sample, on a reboot (time_boot_ms below the last and fitting into the silence since it +
-    ``CLOCK_REBOOT_SLACK_S``), on a lateness beyond ``CLOCK_LATE_PLAUSIBLE_S`` (another clock: a reboot,
+    ``boot_time.REBOOT_SLACK_S``), on a lateness beyond ``CLOCK_LATE_PLAUSIBLE_S`` (another clock: a reboot,
     a source with another time base, a corrupt time far ahead), and by ``resync`` (a lateness lasting
     ``CLOCK_RESYNC_S``). time_boot_ms 0 (not provided) is never late.
     """
@@ -411,7 +412,7 @@ class _AutopilotClock:
         if self._ref is None:
             return True
         last_stamp_s, last_boot_s = self._last
-        reboot = boot_s < last_boot_s and boot_s <= stamp_s - last_stamp_s + CLOCK_REBOOT_SLACK_S
+        reboot = boot_time.is_reboot(boot_s, last_boot_s, stamp_s - last_stamp_s)
         return reboot or stamp_s - boot_s - self._reference_s(stamp_s) > CLOCK_LATE_PLAUSIBLE_S
 
     def lateness_s(self, stamp_s: float, boot_ms: int) -> float:

@@ -57,6 +57,7 @@ from typing import Any, Union
 from chute_sim.attitude import Attitude
 from pymavlink.quaternion import QuaternionBase
 
+from chute_recovery import boot_time
 from chute_recovery.mavlink import mavlink, mavutil
 from chute_recovery.mavlink.health import GarbageCounters, LinkHealth
 
@@ -80,12 +81,6 @@ EARTH_RADIUS_M = 6_371_000.0  # mean Earth radius (IUGG), for the equirectangula
 EPOCH_USEC_THRESHOLD = 10**15
 # Autopilot time checks (BootClock): the bridge stamps samples on receipt, so the autopilot's own time is
 # the only evidence of a duplicated or reordered message.
-# A message whose time since boot fits into the silence since the last timed message (+ 1 s of transport and
-# start-up jitter) is from a new boot: ArduPilot and PX4 reset time_boot_ms to 0 on a reboot
-BOOT_REBOOT_SLACK_S = 1.0
-# A message type refused for 1 s in a row starts a new timeline (the autopilot's clock stepped, or one corrupt
-# time far ahead was accepted): a refusal never silences a stream for longer (data_loss needs 5 s)
-BOOT_RESYNC_S = 1.0
 # vehicle heartbeats only: not a GCS, gimbal, ADS-B, onboard computer or parachute (as mavutil)
 _NOT_VEHICLE_TYPES = {
     mavlink.MAV_TYPE_GCS, mavlink.MAV_TYPE_GIMBAL, mavlink.MAV_TYPE_ADSB,
@@ -166,8 +161,8 @@ KIND = {AttitudeSample: "attitude", AltitudeSample: "altitude", StatusSample: "s
 class BootClock:
     """Per message type, refuses a time_boot_ms equal to (duplicate) or below (reordered, re-sent) the last
     accepted one, unless it is a reboot: the new time since boot fits into the silence since the last
-    accepted timed message (``boot_s <= now - last + BOOT_REBOOT_SLACK_S``; counted in ``reboots``).
-    A type refused for ``BOOT_RESYNC_S`` in a row starts a new timeline (``resyncs``). time_boot_ms 0 is
+    accepted timed message (:func:`chute_recovery.boot_time.is_reboot`; counted in ``reboots``).
+    A type refused for ``boot_time.RESYNC_S`` in a row starts a new timeline (``resyncs``). time_boot_ms 0 is
     "not provided" and not checked. (Lateness against the autopilot clock is the trigger's check.)
     """
 
@@ -186,7 +181,7 @@ class BootClock:
         if boot_ms == 0:
             return None
         last_ms = self._last_ms.get(mtype)
-        if last_ms is not None and boot_ms < last_ms and boot_ms / 1000.0 <= now_s - self._last_rx_s + BOOT_REBOOT_SLACK_S:
+        if last_ms is not None and boot_time.is_reboot(boot_ms / 1000.0, last_ms / 1000.0, now_s - self._last_rx_s):
             self.reboots += 1
             self._restart()
             last_ms = None
@@ -197,7 +192,7 @@ class BootClock:
             reason = "time_boot_ms went backwards (reordered or re-sent)"
         if reason is not None:
             since_s = self._refused_since.setdefault(mtype, now_s)
-            if now_s - since_s < BOOT_RESYNC_S:
+            if now_s - since_s < boot_time.RESYNC_S:
                 return reason
             self.resyncs += 1
             self._restart()
